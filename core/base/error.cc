@@ -11,8 +11,12 @@ std::string Location::Format() const {
   if (!file.empty()) {
     out += file;
     if (line > 0) {
-      out += ":" + std::to_string(line);
-      if (column > 0) out += ":" + std::to_string(column);
+      out += ':';
+      out += std::to_string(line);
+      if (column > 0) {
+        out += ':';
+        out += std::to_string(column);
+      }
     }
   }
   if (!pointer.empty()) {
@@ -21,11 +25,15 @@ std::string Location::Format() const {
   }
   if (!component.empty()) {
     if (!out.empty()) out += ": ";
-    out += "component '" + component + "'";
+    out += "component '";
+    out += component;
+    out += '\'';
   }
   if (!equation.empty()) {
     if (!out.empty()) out += ": ";
-    out += "equation '" + equation + "'";
+    out += "equation '";
+    out += equation;
+    out += '\'';
   }
   return out;
 }

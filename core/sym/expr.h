@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -271,11 +272,14 @@ Expr Make(Op op, const std::vector<Expr>& args, int index = 0);
 
 // ---- analysis and transformation ------------------------------------------------------------
 
-/// Evaluates with the given variable and parameter values (time `t`); initial() reads `initial`.
-/// `pre_values` may be null (pre(v) then reads v).
-double Evaluate(const Expr& e, const double* var_values, const double* param_values, double t,
-                const double* pre_values = nullptr, const double* der_values = nullptr,
-                bool initial = false);
+/// Values of the leaves during an evaluation (not the hot path: the compiled tape is).
+struct EvalEnv {
+  std::function<double(const Node*)> leaf;  // kVar, kDer, kPre and kParam nodes
+  double time = 0.0;
+  bool initial = false;
+};
+/// Evaluates `e` in `env`. Throws netdae::Error if a leaf is missing its value.
+double Evaluate(const Expr& e, const EvalEnv& env);
 
 /// Partial derivative with respect to variable `v` (a kVar or kDer node, treated as independent).
 Expr Differentiate(const Expr& e, const Expr& v);
@@ -296,6 +300,7 @@ void CollectUnknowns(const Expr& e, std::vector<const Node*>& out);
 struct SolveResult {
   bool ok = false;
   Expr value;          // explicit expression when ok
+  Expr coefficient;    // a in f = a*v + b (ok also when a is not constant: the caller decides)
   std::string reason;  // why not, when !ok
 };
 /// Solves lhs = rhs for `v` if it appears linearly with a coefficient that does not depend on `v`.

@@ -1,0 +1,438 @@
+// core/sym/analysis.cc: evaluation, differentiation, substitution and solve-for on the DAG. Every
+// traversal is an explicit-stack post-order with a memo, so long chains never overflow the stack and
+// shared subexpressions are visited once.
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "core/base/error.h"
+#include "core/sym/expr.h"
+#include "core/sym/table.h"
+
+namespace netdae::sym {
+
+namespace {
+
+// Nodes reachable from root, children before parents, each once.
+std::vector<const Node*> PostOrder(const Node* root) {
+  std::vector<const Node*> order;
+  if (!root) return order;
+  std::unordered_set<const Node*> seen;
+  std::vector<std::pair<const Node*, int>> stack;
+  stack.emplace_back(root, 0);
+  seen.insert(root);
+  while (!stack.empty()) {
+    auto& [n, next] = stack.back();
+    if (next < n->nargs) {
+      const Node* c = n->args[next++];
+      if (seen.insert(c).second) stack.emplace_back(c, 0);
+    } else {
+      order.push_back(n);
+      stack.pop_back();
+    }
+  }
+  return order;
+}
+
+double Eval1(Op op, double x) {
+  switch (op) {
+    case Op::kNeg: return -x;
+    case Op::kSin: return std::sin(x);
+    case Op::kCos: return std::cos(x);
+    case Op::kTan: return std::tan(x);
+    case Op::kAsin: return std::asin(x);
+    case Op::kAcos: return std::acos(x);
+    case Op::kAtan: return std::atan(x);
+    case Op::kSinh: return std::sinh(x);
+    case Op::kCosh: return std::cosh(x);
+    case Op::kTanh: return std::tanh(x);
+    case Op::kExp: return std::exp(x);
+    case Op::kLog: return std::log(x);
+    case Op::kLog10: return std::log10(x);
+    case Op::kSqrt: return std::sqrt(x);
+    case Op::kAbs: return std::fabs(x);
+    case Op::kSign: return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0);
+    case Op::kFloor: return std::floor(x);
+    case Op::kNot: return x == 0.0 ? 1.0 : 0.0;
+    case Op::kNoEvent:
+    case Op::kSmooth: return x;
+    default: return NAN;
+  }
+}
+
+double Eval2(Op op, double x, double y) {
+  switch (op) {
+    case Op::kAdd: return x + y;
+    case Op::kSub: return x - y;
+    case Op::kMul: return x * y;
+    case Op::kDiv: return x / y;
+    case Op::kPow: return std::pow(x, y);
+    case Op::kAtan2: return std::atan2(x, y);
+    case Op::kMin: return std::fmin(x, y);
+    case Op::kMax: return std::fmax(x, y);
+    case Op::kLt: return x < y;
+    case Op::kLe: return x <= y;
+    case Op::kGt: return x > y;
+    case Op::kGe: return x >= y;
+    case Op::kEq: return x == y;
+    case Op::kNe: return x != y;
+    case Op::kAnd: return (x != 0.0) && (y != 0.0);
+    case Op::kOr: return (x != 0.0) || (y != 0.0);
+    default: return NAN;
+  }
+}
+
+}  // namespace
+
+double Evaluate(const Expr& e, const EvalEnv& env) {
+  if (e.IsBare()) return e.ConstantValue();
+  const std::vector<const Node*> order = PostOrder(e.node());
+  std::unordered_map<const Node*, double> val;
+  val.reserve(order.size());
+  const Context& ctx = *e.ctx();
+  for (const Node* n : order) {
+    double v = 0.0;
+    auto A = [&](int i) { return val[n->args[i]]; };
+    switch (n->op) {
+      case Op::kConst: v = n->value; break;
+      case Op::kTime: v = env.time; break;
+      case Op::kInitial: v = env.initial ? 1.0 : 0.0; break;
+      case Op::kParam:
+      case Op::kVar:
+      case Op::kDer:
+      case Op::kPre:
+        if (!env.leaf) throw Error("expression '" + ToString(Expr(n)) + "' needs values for its unknowns");
+        v = env.leaf(n);
+        break;
+      case Op::kIf: v = A(0) != 0.0 ? A(1) : A(2); break;
+      case Op::kTable1D: v = Interp1(ctx.GetTable1D(n->index), A(0)); break;
+      case Op::kTable1DSlope: v = Slope1(ctx.GetTable1D(n->index), A(0)); break;
+      case Op::kTable2D: v = Interp2(ctx.GetTable2D(n->index), A(0), A(1)); break;
+      case Op::kTable2DDu1: v = Interp2Du1(ctx.GetTable2D(n->index), A(0), A(1)); break;
+      case Op::kTable2DDu2: v = Interp2Du2(ctx.GetTable2D(n->index), A(0), A(1)); break;
+      default:
+        v = n->nargs == 1 ? Eval1(n->op, A(0)) : Eval2(n->op, A(0), A(1));
+        break;
+    }
+    val[n] = v;
+  }
+  return val[e.node()];
+}
+
+namespace {
+
+enum class DiffMode { kPartial, kTime };
+
+// d(node) given the children's derivatives. `d` maps a child node to its derivative.
+Expr DiffNode(const Node* n, const std::unordered_map<const Node*, Expr>& d, DiffMode mode,
+              const Node* wrt) {
+  auto a = [&](int i) { return Expr(n->args[i]); };
+  auto da = [&](int i) { return d.at(n->args[i]); };
+  Context& ctx = *n->ctx;
+  switch (n->op) {
+    case Op::kConst:
+    case Op::kParam:
+    case Op::kInitial:
+    case Op::kPre:
+      return Expr(0.0);
+    case Op::kTime:
+      return mode == DiffMode::kTime ? Expr(1.0) : Expr(0.0);
+    case Op::kVar:
+      if (mode == DiffMode::kTime) return Expr(ctx.Intern(Op::kDer, 0, 0.0, n, nullptr, nullptr));
+      return Expr(n == wrt ? 1.0 : 0.0);
+    case Op::kDer:
+      if (mode == DiffMode::kTime) return Expr(ctx.Intern(Op::kDer, 0, 0.0, n, nullptr, nullptr));
+      // der(x) is an unknown of its own in a partial derivative; the x below it is not visited.
+      return Expr(n == wrt ? 1.0 : 0.0);
+    case Op::kAdd: return da(0) + da(1);
+    case Op::kSub: return da(0) - da(1);
+    case Op::kMul: return da(0) * a(1) + a(0) * da(1);
+    case Op::kDiv: return da(0) / a(1) - a(0) * da(1) / (a(1) * a(1));
+    case Op::kPow: {
+      if (da(1).IsConstant(0.0)) {
+        const Expr k = a(1);
+        return k * pow(a(0), k - 1.0) * da(0);
+      }
+      return Expr(n) * (da(1) * log(a(0)) + a(1) * da(0) / a(0));
+    }
+    case Op::kNeg: return -da(0);
+    case Op::kSin: return cos(a(0)) * da(0);
+    case Op::kCos: return -(sin(a(0)) * da(0));
+    case Op::kTan: return da(0) / (cos(a(0)) * cos(a(0)));
+    case Op::kAsin: return da(0) / sqrt(1.0 - a(0) * a(0));
+    case Op::kAcos: return -(da(0) / sqrt(1.0 - a(0) * a(0)));
+    case Op::kAtan: return da(0) / (1.0 + a(0) * a(0));
+    case Op::kSinh: return cosh(a(0)) * da(0);
+    case Op::kCosh: return sinh(a(0)) * da(0);
+    case Op::kTanh: return (1.0 - Expr(n) * Expr(n)) * da(0);
+    case Op::kExp: return Expr(n) * da(0);
+    case Op::kLog: return da(0) / a(0);
+    case Op::kLog10: return da(0) / (a(0) * std::log(10.0));
+    case Op::kSqrt: return da(0) / (2.0 * Expr(n));
+    case Op::kAbs: return sign(a(0)) * da(0);
+    case Op::kSign:
+    case Op::kFloor:
+      return Expr(0.0);
+    case Op::kAtan2:  // atan2(y, x)
+      return (a(1) * da(0) - a(0) * da(1)) / (a(0) * a(0) + a(1) * a(1));
+    case Op::kMin: return IfThenElse(NoEvent(a(0) < a(1)), da(0), da(1));
+    case Op::kMax: return IfThenElse(NoEvent(a(0) > a(1)), da(0), da(1));
+    case Op::kIf: return IfThenElse(a(0), da(1), da(2));
+    case Op::kLt:
+    case Op::kLe:
+    case Op::kGt:
+    case Op::kGe:
+    case Op::kEq:
+    case Op::kNe:
+    case Op::kAnd:
+    case Op::kOr:
+    case Op::kNot:
+      return Expr(0.0);
+    case Op::kTable1D:
+      return Expr(ctx.Intern(Op::kTable1DSlope, n->index, 0.0, n->args[0], nullptr, nullptr)) * da(0);
+    case Op::kTable1DSlope:
+      return Expr(0.0);  // piecewise linear: the slope is piecewise constant
+    case Op::kTable2D: {
+      const Expr d1(ctx.Intern(Op::kTable2DDu1, n->index, 0.0, n->args[0], n->args[1], nullptr));
+      const Expr d2(ctx.Intern(Op::kTable2DDu2, n->index, 0.0, n->args[0], n->args[1], nullptr));
+      return d1 * da(0) + d2 * da(1);
+    }
+    case Op::kTable2DDu1:
+    case Op::kTable2DDu2:
+      return Expr(0.0);
+    case Op::kNoEvent: return NoEvent(da(0));
+    case Op::kSmooth: return Smooth(n->index > 0 ? n->index - 1 : 0, da(0));
+  }
+  return Expr(0.0);
+}
+
+Expr Diff(const Expr& e, DiffMode mode, const Node* wrt) {
+  if (e.IsBare()) return Expr(0.0);
+  // Post-order that does not descend below der() or pre(): their operand is not an occurrence.
+  std::vector<const Node*> order;
+  {
+    std::unordered_set<const Node*> seen;
+    std::vector<std::pair<const Node*, int>> stack{{e.node(), 0}};
+    seen.insert(e.node());
+    while (!stack.empty()) {
+      auto& [n, next] = stack.back();
+      const bool leaf = n->op == Op::kDer || n->op == Op::kPre;
+      if (!leaf && next < n->nargs) {
+        const Node* c = n->args[next++];
+        if (seen.insert(c).second) stack.emplace_back(c, 0);
+      } else {
+        order.push_back(n);
+        stack.pop_back();
+      }
+    }
+  }
+  std::unordered_map<const Node*, Expr> d;
+  d.reserve(order.size());
+  for (const Node* n : order) d.emplace(n, DiffNode(n, d, mode, wrt));
+  return d.at(e.node());
+}
+
+}  // namespace
+
+Expr Differentiate(const Expr& e, const Expr& v) {
+  NETDAE_CHECK(v.Is(Op::kVar) || v.Is(Op::kDer));
+  return Diff(e, DiffMode::kPartial, v.node());
+}
+
+Expr TimeDerivative(const Expr& e) { return Diff(e, DiffMode::kTime, nullptr); }
+
+namespace {
+
+// pre() of an expression: pre of each variable in it (parameters and constants are their own pre).
+Expr PreOf(const Expr& a);
+
+// Post-order that optionally does not descend below der() and pre().
+std::vector<const Node*> PostOrderOpaque(const Node* root, bool opaque_der) {
+  std::vector<const Node*> order;
+  std::unordered_set<const Node*> seen{root};
+  std::vector<std::pair<const Node*, int>> stack{{root, 0}};
+  while (!stack.empty()) {
+    auto& [n, next] = stack.back();
+    const bool leaf = opaque_der && (n->op == Op::kDer || n->op == Op::kPre);
+    if (!leaf && next < n->nargs) {
+      const Node* c = n->args[next++];
+      if (seen.insert(c).second) stack.emplace_back(c, 0);
+    } else {
+      order.push_back(n);
+      stack.pop_back();
+    }
+  }
+  return order;
+}
+
+Expr SubstituteImpl(const Expr& e, const std::unordered_map<const Node*, Expr>& map, bool opaque_der) {
+  if (e.IsBare()) return e;
+  const std::vector<const Node*> order = PostOrderOpaque(e.node(), opaque_der);
+  std::unordered_map<const Node*, Expr> out;
+  out.reserve(order.size());
+  for (const Node* n : order) {
+    auto it = map.find(n);
+    if (it != map.end()) {
+      out.emplace(n, it->second);
+      continue;
+    }
+    if (n->nargs == 0 || (opaque_der && (n->op == Op::kDer || n->op == Op::kPre))) {
+      out.emplace(n, Expr(n));
+      continue;
+    }
+    bool changed = false;
+    std::vector<Expr> args;
+    args.reserve(n->nargs);
+    for (int i = 0; i < n->nargs; ++i) {
+      const Expr& c = out.at(n->args[i]);
+      changed |= c.node() != n->args[i];
+      args.push_back(c);
+    }
+    if (!changed) {
+      out.emplace(n, Expr(n));
+    } else if (n->op == Op::kDer) {
+      out.emplace(n, der(args[0]));  // der(x) with x replaced is the replacement's time derivative
+    } else if (n->op == Op::kPre) {
+      out.emplace(n, PreOf(args[0]));
+    } else {
+      out.emplace(n, Make(n->op, args, n->index));
+    }
+  }
+  return out.at(e.node());
+}
+
+Expr PreOf(const Expr& a) {
+  if (a.IsConstant() || a.Is(Op::kParam) || a.Is(Op::kVar)) return pre(a);
+  std::vector<const Node*> unknowns;
+  CollectUnknowns(a, unknowns);
+  std::unordered_map<const Node*, Expr> m;
+  for (const Node* x : unknowns)
+    if (x->op == Op::kVar) m.emplace(x, pre(Expr(x)));
+  return SubstituteImpl(a, m, true);
+}
+
+}  // namespace
+
+Expr Substitute(const Expr& e, const std::unordered_map<const Node*, Expr>& map) {
+  return SubstituteImpl(e, map, false);
+}
+
+bool Depends(const Expr& e, const Expr& v) {
+  if (e.IsBare()) return false;
+  std::vector<const Node*> u;
+  CollectUnknowns(e, u);
+  for (const Node* n : u)
+    if (n == v.node()) return true;
+  return false;
+}
+
+void CollectUnknowns(const Expr& e, std::vector<const Node*>& out) {
+  if (e.IsBare()) return;
+  std::unordered_set<const Node*> seen;
+  std::vector<const Node*> stack{e.node()};
+  seen.insert(e.node());
+  while (!stack.empty()) {
+    const Node* n = stack.back();
+    stack.pop_back();
+    if (n->op == Op::kVar || n->op == Op::kDer) {
+      out.push_back(n);
+      continue;
+    }
+    if (n->op == Op::kPre) continue;
+    for (int i = 0; i < n->nargs; ++i)
+      if (seen.insert(n->args[i]).second) stack.push_back(n->args[i]);
+  }
+}
+
+namespace {
+
+// True if f is affine in v: v enters only through +, -, unary -, multiplication by a factor free
+// of v, division by a divisor free of v, and branches of an if whose condition is free of v.
+bool IsAffine(const Node* f, const Node* v, std::unordered_map<const Node*, int>& memo) {
+  // memo: 0 = free of v, 1 = affine in v, 2 = not affine
+  std::vector<const Node*> order;
+  {
+    std::unordered_set<const Node*> seen;
+    std::vector<std::pair<const Node*, int>> stack{{f, 0}};
+    seen.insert(f);
+    while (!stack.empty()) {
+      auto& [n, next] = stack.back();
+      const bool leaf = n->op == Op::kDer || n->op == Op::kPre;
+      if (!leaf && next < n->nargs) {
+        const Node* c = n->args[next++];
+        if (seen.insert(c).second) stack.emplace_back(c, 0);
+      } else {
+        order.push_back(n);
+        stack.pop_back();
+      }
+    }
+  }
+  for (const Node* n : order) {
+    int s = 0;
+    if (n == v) {
+      s = 1;
+    } else if (n->nargs == 0 || n->op == Op::kDer || n->op == Op::kPre) {
+      s = 0;
+    } else {
+      int worst = 0;
+      for (int i = 0; i < n->nargs; ++i) worst = std::max(worst, memo.at(n->args[i]));
+      if (worst == 0) {
+        s = 0;
+      } else if (worst == 2) {
+        s = 2;
+      } else {
+        auto st = [&](int i) { return memo.at(n->args[i]); };
+        switch (n->op) {
+          case Op::kAdd:
+          case Op::kSub:
+          case Op::kNeg:
+          case Op::kNoEvent:
+          case Op::kSmooth:
+            s = 1;
+            break;
+          case Op::kMul: s = (st(0) == 0 || st(1) == 0) ? 1 : 2; break;
+          case Op::kDiv: s = st(1) == 0 ? 1 : 2; break;
+          case Op::kIf: s = st(0) == 0 ? 1 : 2; break;
+          default: s = 2; break;
+        }
+      }
+    }
+    memo[n] = s;
+  }
+  return memo.at(f) <= 1;
+}
+
+}  // namespace
+
+SolveResult LinearCoefficient(const Expr& f, const Expr& v) {
+  SolveResult r;
+  if (f.IsBare() || !Depends(f, v)) {
+    r.reason = "'" + ToString(v) + "' does not occur in it";
+    return r;
+  }
+  std::unordered_map<const Node*, int> memo;
+  if (!IsAffine(f.node(), v.node(), memo)) {
+    r.reason = "'" + ToString(v) + "' occurs nonlinearly";
+    return r;
+  }
+  r.coefficient = Differentiate(f, v);
+  if (r.coefficient.IsConstant(0.0)) {
+    r.reason = "the coefficient of '" + ToString(v) + "' is zero";
+    return r;
+  }
+  r.ok = true;
+  return r;
+}
+
+SolveResult SolveFor(const Equation& eq, const Expr& v) {
+  const Expr f = eq.Residual();
+  SolveResult r = LinearCoefficient(f, v);
+  if (!r.ok) return r;
+  std::unordered_map<const Node*, Expr> zero{{v.node(), Expr(0.0)}};
+  const Expr b = SubstituteImpl(f, zero, /*opaque_der=*/true);
+  // f = a v + b  =>  v = -b / a
+  r.value = (-b) / r.coefficient;
+  return r;
+}
+
+}  // namespace netdae::sym
