@@ -14,7 +14,8 @@ namespace netdae::units {
 
 /// A parsed "number unit" text: the value in the SI coherent unit of its dimension.
 struct Quantity {
-  double si_value = 0.0;
+  // Not `si_value`: glibc's <signal.h> defines that as a macro (a siginfo_t field).
+  double value_si = 0.0;
   std::string unit;  // the unit as written (trimmed), "1" for a bare number
 };
 
@@ -25,15 +26,15 @@ struct Quantity {
 /// digit, `m3`) raises; SI prefixes; names and plurals (`meters`); `K @ 273.15` offsets.
 ///
 /// Aliases, applied to whole identifiers before UDUNITS sees the text (so `rev/min`, `kph^2` work):
-///   cc           -> cm^3        (UDUNITS 2.2.28 knows it; kept so it never depends on the database)
+///   cc           -> cm^3        (UDUNITS 2.2.28 knows it; kept so it never depends on the XML)
 ///   deg          -> arc_degree  (UDUNITS has `degree`, `arc_degree`, `°`, but not `deg`)
 ///   rev          -> revolution  (UDUNITS has `revolution`, `rotation`, `turn`, `cycle`, not `rev`)
 ///   kph          -> km/h        (UDUNITS reads `kph` as the kilo-phot, an illuminance)
 ///   mph          -> mile/h      (UDUNITS reads `mph` as the milli-phot, an illuminance)
 ///   Nm           -> N*m         (UDUNITS rejects `Nm`)
 ///   gallon(s)    -> 231 in^3    (the exact US gallon; UDUNITS rounds it to 3.785412e-3 m^3)
-/// Deliberately NOT aliased: `gal` stays UDUNITS' galileo (0.01 m/s^2, an acceleration); a US gallon
-/// is `gallon`. A dimension mismatch that involves `gal` says so in its message.
+/// Deliberately NOT aliased: `gal` stays UDUNITS' galileo (0.01 m/s^2, an acceleration); a US
+/// gallon is `gallon`. A dimension mismatch that involves `gal` says so in its message.
 ///
 /// Angles: the radian is SI's angle and UDUNITS treats it as dimensionless, so `rad/s` and `1/s`
 /// are convertible. `rpm` converts to rad/s (1 rpm = 2*pi/60 = 0.10471975511965977 rad/s), `rev`
@@ -41,9 +42,10 @@ struct Quantity {
 /// not 1/60 Hz; write rotational speeds in rpm or rad/s, frequencies in Hz.
 ///
 /// Other UDUNITS readings worth knowing: `%` and `percent` are 0.01 (a fraction), `ppm` 1e-6,
-/// `lb` is the pound mass (force is `lbf`), `hp` is 745.6999 W and `slug` 14.5939 kg (UDUNITS rounds
-/// them), `h`/`hr`, `min`, `L`/`l`/`liter` are as expected, `degC`/`°C`/`celsius` and `degF` carry
-/// offsets. A unit may contain a number (`W/6`, `2 m`): UDUNITS reads it as a scale factor.
+/// `lb` is the pound mass (force is `lbf`), `hp` is 745.6999 W and `slug` 14.5939 kg (UDUNITS
+/// rounds them), `h`/`hr`, `min`, `L`/`l`/`liter` are as expected, `degC`/`°C`/`celsius` and
+/// `degF` carry offsets. A unit may contain a number (`W/6`, `2 m`): UDUNITS reads it as a scale
+/// factor, and it tolerates a stray trailing `)` (`m)` is m).
 ///
 /// Error messages (the text of netdae::Error::message(), relied on by tests and callers):
 ///   "unknown unit 'X'"                            X names no unit UDUNITS (or an alias) knows
@@ -51,9 +53,10 @@ struct Quantity {
 ///   "unit 'X' has no SI equivalent"               X is a timestamp or logarithmic unit
 ///   "unit 'X' does not match the expected unit 'Y' (SX vs SY)"
 ///                                                 CheckDimension; SX, SY as SIUnit() prints them,
-///                                                 e.g. "(s-1.rad vs m2.kg.s-2)"; when X uses `gal`,
-///                                                 "; 'gal' is the galileo, an acceleration (a US
-///                                                 gallon is 'gallon')" follows
+///                                                 e.g. "(s-1.rad vs m2.kg.s-2)"; when X uses
+///                                                 `gal`, "; 'gal' is the galileo, an
+///                                                 acceleration (a US gallon is 'gallon')"
+///                                                 follows
 ///   "expected a number followed by an optional unit, got 'T'"   ParseQuantity on malformed text T
 ///   "number out of range in 'T'"                  ParseQuantity: the value overflows a double
 /// X, Y and T are quoted exactly as given (units trimmed of surrounding whitespace).
@@ -106,7 +109,7 @@ class UnitSystem {
     void operator()(ut_system* system) const;
   };
 
-  explicit UnitSystem(ut_system* system);
+  explicit UnitSystem(std::unique_ptr<ut_system, SystemDeleter> system);
 
   std::unique_ptr<ut_system, SystemDeleter> system_;
 };
