@@ -14,6 +14,9 @@ option(NETDAE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(NETDAE_WERROR "Treat warnings as errors" OFF)
 
 add_compile_options(-Wall -Wextra)
+# g++ 12 reports -Wrestrict false positives inside libstdc++ for `"x" + std::string` at -O2
+# (GCC bug 105329); the warning stays on for C, off for C++ until the compiler is fixed.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wno-restrict>)
 if(NETDAE_WERROR)
   add_compile_options(-Werror)
 endif()

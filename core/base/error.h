@@ -9,12 +9,12 @@ namespace netdae {
 
 /// Where a diagnostic points in what the user wrote. Every field is optional.
 struct Location {
-  std::string file;          // netlist path as given
-  std::string pointer;       // JSON Pointer, e.g. /components/fw/params/J
+  std::string file{};          // netlist path as given
+  std::string pointer{};       // JSON Pointer, e.g. /components/fw/params/J
   int line = 0;              // 1-based, 0 if unknown
   int column = 0;            // 1-based, 0 if unknown
-  std::string component;     // qualified instance name, e.g. leg3.pump
-  std::string equation;      // equation source text
+  std::string component{};     // qualified instance name, e.g. leg3.pump
+  std::string equation{};      // equation source text
   /// "file:line:col: /pointer" (only the parts that are known).
   std::string Format() const;
 };
