@@ -1,0 +1,479 @@
+// solver/compile/compiled_model.cc: lowers a Schedule to tapes. Every DAG node gets one slot (so
+// each common subexpression is computed once); parameter-only nodes go to a tape run once per
+// run; the Jacobian's sparsity is found by propagating column sets through the main tape, and its
+// columns are coloured so one tangent sweep gives every column.
+#include "solver/compile/compiled_model.h"
+
+#include "solver/structure/sorter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+namespace netdae::compile {
+
+using sym::Node;
+using sym::Op;
+
+class Compiler {
+ public:
+  Compiler(CompiledModel& m, const flatten::FlatSystem& flat, const structure::Schedule& s)
+      : m_(m), flat_(flat), s_(s), tables_(flat.ctx.get()) {}
+
+  void Run(const std::vector<std::string>& outputs) {
+    m_.ctx_ = flat_.ctx;
+    m_.const_tape_ = Tape(tables_);
+    m_.main_ = Tape(tables_);
+    m_.output_tape_ = Tape(tables_);
+    m_.n_ = static_cast<int>(s_.unknowns.size());
+    m_.n_states_ = s_.num_states;
+    m_.n_params_ = static_cast<int>(flat_.parameters.size());
+    m_.time_slot_ = 0;
+    m_.initial_slot_ = 1;
+    m_.params_begin_ = 2;
+    m_.y_begin_ = m_.params_begin_ + m_.n_params_;
+    m_.yp_begin_ = m_.y_begin_ + m_.n_;
+    next_ = m_.yp_begin_ + m_.n_;
+    const_.resize(next_, 0);
+    for (int i = 0; i < m_.n_params_; ++i) const_[m_.params_begin_ + i] = 1;
+
+    std::unordered_map<const Node*, bool> assigned;
+    for (const auto& st : s_.statements)
+      if (st.kind == structure::Statement::Kind::kAssign) assigned[st.target] = true;
+    for (int i = 0; i < m_.n_; ++i) {
+      const structure::Unknown& u = s_.unknowns[i];
+      slot_[u.node] = m_.y_begin_ + i;
+      if (u.derivative && !assigned.count(u.derivative)) slot_[u.derivative] = m_.yp_begin_ + i;
+    }
+
+    m_.residual_slot_.assign(m_.n_, -1);
+    m_.row_equation_.assign(m_.n_, -1);
+    tape_ = &m_.main_;
+    for (const auto& st : s_.statements) {
+      switch (st.kind) {
+        case structure::Statement::Kind::kAssign:
+          slot_[st.target] = Emit(st.value);
+          break;
+        case structure::Statement::Kind::kStateResidual: {
+          const int d = slot_.at(s_.unknowns[st.row].derivative);
+          const int r = NewSlot(false);
+          m_.main_.Push({TOp::kSub, r, d, m_.yp_begin_ + st.row, 0});
+          m_.residual_slot_[st.row] = r;
+          m_.row_equation_[st.row] = st.equation;
+          break;
+        }
+        case structure::Statement::Kind::kResidual:
+          m_.residual_slot_[st.row] = Emit(st.value);
+          m_.row_equation_[st.row] = st.equation;
+          break;
+      }
+    }
+    for (int i = 0; i < m_.n_; ++i) NETDAE_CHECK(m_.residual_slot_[i] >= 0);
+
+    tape_ = &m_.output_tape_;
+    EmitOutputs(outputs);
+    for (const Node* p : pre_nodes_) {
+      auto it = slot_.find(p->args[0]);
+      int src = it != slot_.end() ? it->second : -1;
+      if (src < 0) {
+        // v was eliminated as an alias: read it through its resolved expression.
+        tape_ = &m_.output_tape_;
+        src = Emit(structure::Resolve(s_.aliases, p->args[0]));
+      }
+      m_.pre_source_slots_.push_back(src);
+    }
+    m_.work_size_ = next_;
+    StartValues();
+    Sparsity();
+  }
+
+ private:
+  int NewSlot(bool constant) {
+    const_.push_back(constant ? 1 : 0);
+    return next_++;
+  }
+
+  // Emits `root` and everything below it that has no slot yet; returns its slot.
+  int Emit(const sym::Expr& root) {
+    if (root.IsBare()) return ConstSlot(root.ConstantValue());
+    struct Frame {
+      const Node* n;
+      bool no_event;
+      bool expanded;
+    };
+    std::vector<Frame> stack{{root.node(), false, false}};
+    while (!stack.empty()) {
+      Frame f = stack.back();
+      if (slot_.count(f.n)) {
+        stack.pop_back();
+        continue;
+      }
+      const Node* n = f.n;
+      if (!f.expanded && n->nargs > 0 && n->op != Op::kPre && n->op != Op::kDer) {
+        stack.back().expanded = true;
+        const bool child_no_event = f.no_event || n->op == Op::kNoEvent || n->op == Op::kSmooth;
+        for (int i = n->nargs - 1; i >= 0; --i)
+          if (!slot_.count(n->args[i])) stack.push_back({n->args[i], child_no_event, false});
+        continue;
+      }
+      stack.pop_back();
+      slot_[n] = Lower(n, f.no_event);
+    }
+    return slot_.at(root.node());
+  }
+
+  int ConstSlot(double v) {
+    const int s = NewSlot(true);
+    m_.constants_.emplace_back(s, v);
+    return s;
+  }
+
+  int Lower(const Node* n, bool no_event) {
+    switch (n->op) {
+      case Op::kConst: return ConstSlot(n->value);
+      case Op::kParam: return m_.params_begin_ + n->index;
+      case Op::kTime: return m_.time_slot_;
+      case Op::kInitial: return m_.initial_slot_;
+      case Op::kVar:
+      case Op::kDer:
+        // The sorter guarantees every unknown is assigned or is an input before it is read.
+        InternalError(("unknown '" + sym::ToString(sym::Expr(n)) + "' read before it is computed").c_str(),
+                      __FILE__, __LINE__);
+      case Op::kPre: {
+        const int s = NewSlot(false);
+        m_.pre_slots_.push_back(s);
+        pre_nodes_.push_back(n);
+        return s;
+      }
+      case Op::kNoEvent:
+      case Op::kSmooth:
+        return slot_.at(n->args[0]);
+      default: break;
+    }
+    const int a = n->nargs > 0 ? slot_.at(n->args[0]) : 0;
+    const int b = n->nargs > 1 ? slot_.at(n->args[1]) : 0;
+    const int c = n->op == Op::kIf ? slot_.at(n->args[2]) : n->index;
+    bool constant = const_[a] && (n->nargs < 2 || const_[b]) && (n->op != Op::kIf || const_[c]);
+    if (sym::IsRelation(n->op) && !no_event && !constant &&
+        (n->op == Op::kLt || n->op == Op::kLe || n->op == Op::kGt || n->op == Op::kGe)) {
+      EventRelation r;
+      r.op = n->op;
+      r.slot_a = a;
+      r.slot_b = b;
+      r.mode_slot = NewSlot(false);
+      r.text = sym::ToString(sym::Expr(n));
+      m_.relations_.push_back(r);
+      return r.mode_slot;
+    }
+    TOp op;
+    NETDAE_CHECK(ToTapeOp(n->op, &op));
+    const int dst = NewSlot(constant);
+    (constant ? m_.const_tape_ : *tape_).Push({op, dst, a, b, c});
+    return dst;
+  }
+
+  void EmitOutputs(const std::vector<std::string>& names) {
+    std::vector<int> vars;
+    if (names.empty()) {
+      std::vector<uint8_t> pick(flat_.variables.size(), 0);
+      for (size_t i = 0; i < flat_.variables.size(); ++i) pick[i] = flat_.variables[i].output;
+      for (const auto& u : s_.unknowns)
+        if (u.differential() && u.node->op == Op::kVar) pick[u.node->index] = 1;
+      for (size_t i = 0; i < pick.size(); ++i)
+        if (pick[i]) vars.push_back(static_cast<int>(i));
+    } else {
+      for (const auto& name : names) {
+        const int i = flat_.FindVariable(name);
+        if (i < 0) throw Error("no variable '" + name + "' to record");
+        vars.push_back(i);
+      }
+    }
+    for (int i : vars) {
+      const Node* v = flat_.ctx->VariableExpr(i).node();
+      OutputSpec o;
+      o.name = flat_.variables[i].name;
+      o.unit = flat_.variables[i].unit;
+      auto it = slot_.find(v);
+      o.slot = it != slot_.end() ? it->second : Emit(structure::Resolve(s_.aliases, v));
+      m_.outputs_.push_back(o);
+    }
+  }
+
+  void StartValues() {
+    // Start values may sit on an eliminated alias of the kept variable: x = k*r + c gives
+    // r = (x - c)/k when k and c are plain numbers.
+    std::unordered_map<const Node*, double> start;
+    std::unordered_map<const Node*, bool> fixed;
+    for (size_t i = 0; i < flat_.variables.size(); ++i) {
+      const auto& fv = flat_.variables[i];
+      if (!fv.has_start) continue;
+      const Node* v = flat_.ctx->VariableExpr(static_cast<int>(i)).node();
+      auto it = s_.aliases.aliases.find(v);
+      if (it == s_.aliases.aliases.end()) {
+        start[v] = fv.start;
+        fixed[v] = fixed[v] || fv.fixed;
+        continue;
+      }
+      const structure::AliasOf& a = it->second;
+      if (!a.root || !a.scale.IsConstant() || !a.offset.IsConstant()) continue;
+      if (!start.count(a.root) || (fv.fixed && !fixed[a.root])) {
+        start[a.root] = (fv.start - a.offset.ConstantValue()) / a.scale.ConstantValue();
+        fixed[a.root] = fixed[a.root] || fv.fixed;
+      }
+    }
+    m_.start_.assign(m_.n_, 0.0);
+    m_.nominal_.assign(m_.n_, 1.0);
+    m_.fixed_.assign(m_.n_, 0);
+    m_.unknown_names_.resize(m_.n_);
+    for (int i = 0; i < m_.n_; ++i) {
+      const Node* v = s_.unknowns[i].node;
+      m_.unknown_names_[i] = sym::ToString(sym::Expr(v));
+      auto it = start.find(v);
+      if (it != start.end()) {
+        m_.start_[i] = it->second;
+        m_.fixed_[i] = fixed[v];
+      }
+      const Node* base = v;
+      while (base->op == Op::kDer) base = base->args[0];
+      if (v->op == Op::kVar) m_.nominal_[i] = std::fabs(flat_.variables[base->index].nominal);
+      if (!(m_.nominal_[i] > 0)) m_.nominal_[i] = 1.0;
+    }
+  }
+
+  void Sparsity() {
+    // Column sets per slot over the main tape (inputs: y_i and y'_i are column i).
+    std::vector<std::vector<int>> deps(m_.work_size_);
+    for (int i = 0; i < m_.n_; ++i) {
+      deps[m_.y_begin_ + i] = {i};
+      deps[m_.yp_begin_ + i] = {i};
+    }
+    auto merge = [&](std::vector<int>& out, const std::vector<int>& in) {
+      if (in.empty()) return;
+      std::vector<int> u;
+      u.reserve(out.size() + in.size());
+      std::set_union(out.begin(), out.end(), in.begin(), in.end(), std::back_inserter(u));
+      out.swap(u);
+    };
+    for (const Instr& ins : m_.main_.code()) {
+      std::vector<int>& d = deps[ins.dst];
+      switch (ins.op) {
+        case TOp::kLt:
+        case TOp::kLe:
+        case TOp::kGt:
+        case TOp::kGe:
+        case TOp::kEq:
+        case TOp::kNe:
+        case TOp::kAnd:
+        case TOp::kOr:
+        case TOp::kNot:
+        case TOp::kSign:
+        case TOp::kFloor:
+        case TOp::kTable1DSlope:
+        case TOp::kTable2DDu1:
+        case TOp::kTable2DDu2:
+          break;
+        case TOp::kIf:
+          merge(d, deps[ins.b]);
+          merge(d, deps[ins.c]);
+          break;
+        case TOp::kCopy:
+        case TOp::kNeg:
+        case TOp::kSin:
+        case TOp::kCos:
+        case TOp::kTan:
+        case TOp::kAsin:
+        case TOp::kAcos:
+        case TOp::kAtan:
+        case TOp::kSinh:
+        case TOp::kCosh:
+        case TOp::kTanh:
+        case TOp::kExp:
+        case TOp::kLog:
+        case TOp::kLog10:
+        case TOp::kSqrt:
+        case TOp::kAbs:
+        case TOp::kTable1D:
+          merge(d, deps[ins.a]);
+          break;
+        default:
+          merge(d, deps[ins.a]);
+          merge(d, deps[ins.b]);
+          break;
+      }
+    }
+    // Rows and columns.
+    std::vector<std::vector<int>> cols_of_row(m_.n_);
+    std::vector<std::vector<int>> rows_of_col(m_.n_);
+    for (int r = 0; r < m_.n_; ++r) {
+      cols_of_row[r] = deps[m_.residual_slot_[r]];
+      for (int c : cols_of_row[r]) rows_of_col[c].push_back(r);
+    }
+    sim::SparsityPattern& p = m_.pattern_;
+    p.n = m_.n_;
+    p.colptr.assign(m_.n_ + 1, 0);
+    p.rowind.clear();
+    for (int c = 0; c < m_.n_; ++c) {
+      for (int r : rows_of_col[c]) p.rowind.push_back(r);  // ascending: rows visited in order
+      p.colptr[c + 1] = static_cast<int64_t>(p.rowind.size());
+    }
+    // Greedy distance-2 colouring: columns sharing a row get different colours.
+    m_.column_color_.assign(m_.n_, -1);
+    std::vector<int> mark;
+    int n_colors = 0;
+    for (int c = 0; c < m_.n_; ++c) {
+      for (int r : rows_of_col[c])
+        for (int o : cols_of_row[r]) {
+          const int oc = m_.column_color_[o];
+          if (oc >= 0) {
+            if (static_cast<int>(mark.size()) <= oc) mark.resize(oc + 1, -1);
+            mark[oc] = c;
+          }
+        }
+      int color = 0;
+      while (color < static_cast<int>(mark.size()) && mark[color] == c) ++color;
+      m_.column_color_[c] = color;
+      n_colors = std::max(n_colors, color + 1);
+    }
+    m_.n_colors_ = std::max(n_colors, 1);
+    m_.jac_source_.resize(p.rowind.size());
+    for (int c = 0; c < m_.n_; ++c)
+      for (int64_t k = p.colptr[c]; k < p.colptr[c + 1]; ++k)
+        m_.jac_source_[k] = static_cast<int64_t>(m_.residual_slot_[p.rowind[k]]) * m_.n_colors_ + m_.column_color_[c];
+  }
+
+  CompiledModel& m_;
+  const flatten::FlatSystem& flat_;
+  const structure::Schedule& s_;
+  const sym::Context* tables_;
+  std::unordered_map<const Node*, int> slot_;
+  std::vector<uint8_t> const_;  // per slot: constant during a run
+  std::vector<const Node*> pre_nodes_;
+  Tape* tape_ = nullptr;
+  int next_ = 0;
+};
+
+std::shared_ptr<const CompiledModel> CompiledModel::Compile(const flatten::FlatSystem& flat,
+                                                            const structure::Schedule& schedule,
+                                                            const std::vector<std::string>& outputs) {
+  std::shared_ptr<CompiledModel> m(new CompiledModel());
+  m->schedule_ = schedule;
+  for (size_t i = 0; i < schedule.equations.size(); ++i)
+    m->equation_text_.push_back(structure::DescribeEquation(flat, schedule, static_cast<int>(i)));
+  Compiler c(*m, flat, m->schedule_);
+  c.Run(outputs);
+  return m;
+}
+
+std::string CompiledModel::DescribeRow(int row) const {
+  const int e = row_equation_[row];
+  if (e < 0) return "residual of " + unknown_names_[row];
+  return equation_text_[e];
+}
+
+Instance::Instance(std::shared_ptr<const CompiledModel> model, const std::vector<double>& params)
+    : model_(std::move(model)) {
+  const CompiledModel& m = *model_;
+  NETDAE_CHECK(static_cast<int>(params.size()) == m.n_params_);
+  work_.assign(m.work_size_, 0.0);
+  std::copy(params.begin(), params.end(), work_.begin() + m.params_begin_);
+  for (const auto& [slot, v] : m.constants_) work_[slot] = v;
+  m.const_tape_.Run(work_.data());
+  tangents_.assign(static_cast<size_t>(m.work_size_) * m.n_colors_, 0.0);
+}
+
+void Instance::Load(double t, const double* y, const double* yp) {
+  const CompiledModel& m = *model_;
+  work_[m.time_slot_] = t;
+  std::memcpy(work_.data() + m.y_begin_, y, sizeof(double) * m.n_);
+  std::memcpy(work_.data() + m.yp_begin_, yp, sizeof(double) * m.n_);
+}
+
+int Instance::Residual(double t, const double* y, const double* yp, double* r) {
+  Load(t, y, yp);
+  model_->main_.Run(work_.data());
+  const auto& rs = model_->residual_slot_;
+  bool finite = true;
+  for (int i = 0; i < model_->n_; ++i) {
+    r[i] = work_[rs[i]];
+    finite = finite && std::isfinite(r[i]);
+  }
+  return finite ? sim::kOk : sim::kRecoverable;
+}
+
+int Instance::Jacobian(double t, double cj, const double* y, const double* yp, double* values) {
+  const CompiledModel& m = *model_;
+  Load(t, y, yp);
+  m.main_.Run(work_.data());
+  const int k = m.n_colors_;
+  for (int i = 0; i < m.n_; ++i) {
+    double* dy = tangents_.data() + static_cast<size_t>(m.y_begin_ + i) * k;
+    double* dyp = tangents_.data() + static_cast<size_t>(m.yp_begin_ + i) * k;
+    std::fill(dy, dy + k, 0.0);
+    std::fill(dyp, dyp + k, 0.0);
+    dy[m.column_color_[i]] = 1.0;
+    dyp[m.column_color_[i]] = cj;
+  }
+  m.main_.RunTangents(work_.data(), tangents_.data(), k);
+  bool finite = true;
+  for (size_t j = 0; j < m.jac_source_.size(); ++j) {
+    values[j] = tangents_[m.jac_source_[j]];
+    finite = finite && std::isfinite(values[j]);
+  }
+  return finite ? sim::kOk : sim::kRecoverable;
+}
+
+int Instance::Roots(double t, const double* y, const double* yp, double* g) {
+  Load(t, y, yp);
+  model_->main_.Run(work_.data());
+  const auto& rel = model_->relations_;
+  for (size_t i = 0; i < rel.size(); ++i) g[i] = work_[rel[i].slot_a] - work_[rel[i].slot_b];
+  return sim::kOk;
+}
+
+int Instance::UpdateModes(double t, const double* y, const double* yp, const int* directions) {
+  Load(t, y, yp);
+  model_->main_.Run(work_.data());
+  int changed = 0;
+  const auto& rel = model_->relations_;
+  for (size_t i = 0; i < rel.size(); ++i) {
+    const double a = work_[rel[i].slot_a], b = work_[rel[i].slot_b];
+    double v = 0.0;
+    switch (rel[i].op) {
+      case Op::kLt: v = a < b; break;
+      case Op::kLe: v = a <= b; break;
+      case Op::kGt: v = a > b; break;
+      case Op::kGe: v = a >= b; break;
+      default: break;
+    }
+    if (a == b && directions && directions[i] != 0) {
+      // Exactly at the crossing: the side it is moving to decides.
+      const bool rising = directions[i] > 0;
+      v = (rel[i].op == Op::kGt || rel[i].op == Op::kGe) ? rising : !rising;
+    }
+    double& mode = work_[rel[i].mode_slot];
+    if (mode != v) {
+      mode = v;
+      ++changed;
+    }
+  }
+  return changed;
+}
+
+void Instance::UpdatePre() {
+  const auto& m = *model_;
+  m.output_tape_.Run(work_.data());
+  for (size_t i = 0; i < m.pre_slots_.size(); ++i) work_[m.pre_slots_[i]] = work_[m.pre_source_slots_[i]];
+}
+
+void Instance::SetInitial(bool initial) { work_[model_->initial_slot_] = initial ? 1.0 : 0.0; }
+
+void Instance::Observe(double t, const double* y, const double* yp, double* out) {
+  Load(t, y, yp);
+  model_->main_.Run(work_.data());
+  model_->output_tape_.Run(work_.data());
+  const auto& outs = model_->outputs_;
+  for (size_t i = 0; i < outs.size(); ++i) out[i] = work_[outs[i].slot];
+}
+
+}  // namespace netdae::compile

@@ -1,0 +1,131 @@
+// solver/compile/compiled_model.h: a sorted model compiled to tapes with its Jacobian sparsity and
+// column colouring (shared, immutable), and the per-run Instance that IDA evaluates.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/flatten/flat_system.h"
+#include "solver/compile/tape.h"
+#include "solver/sim/dae_system.h"
+#include "solver/structure/schedule.h"
+
+namespace netdae::compile {
+
+/// A relation that generates events: its value is held between events (a mode slot) and the
+/// zero-crossing function g = a - b tells IDA where it may change.
+struct EventRelation {
+  sym::Op op;       // < <= > >= (== and <> hold their value and never cross)
+  int slot_a = -1;  // operands' slots
+  int slot_b = -1;
+  int mode_slot = -1;
+  std::string text;  // printed relation, for diagnostics
+};
+
+/// A recorded output: a variable of the flat system, by name.
+struct OutputSpec {
+  std::string name;
+  std::string unit;
+  int slot = -1;
+};
+
+/// Everything needed to evaluate a model, immutable and shareable between threads.
+class CompiledModel {
+ public:
+  /// Compiles a schedule. `outputs` are variable names of `flat` (empty: the default set).
+  static std::shared_ptr<const CompiledModel> Compile(const flatten::FlatSystem& flat,
+                                                      const structure::Schedule& schedule,
+                                                      const std::vector<std::string>& outputs);
+
+  int Size() const { return n_; }
+  int NumStates() const { return n_states_; }
+  const sim::SparsityPattern& Pattern() const { return pattern_; }
+  int NumColors() const { return n_colors_; }
+  const std::vector<EventRelation>& relations() const { return relations_; }
+  const std::vector<OutputSpec>& outputs() const { return outputs_; }
+  /// Names of IDA's unknowns (y), e.g. "J1.phi", "der(J1.w)".
+  const std::vector<std::string>& unknown_names() const { return unknown_names_; }
+  /// Start values (SI) and nominal values of IDA's unknowns, from the netlist and components.
+  const std::vector<double>& start() const { return start_; }
+  const std::vector<double>& nominal() const { return nominal_; }
+  const std::vector<uint8_t>& fixed() const { return fixed_; }
+  size_t TapeSize() const { return main_.size(); }
+  const structure::Schedule& schedule() const { return schedule_; }
+  /// The schedule equation each residual row comes from (-1 if none), for diagnostics.
+  const std::vector<int>& row_equation() const { return row_equation_; }
+  /// Description of each schedule equation with its origin ("'s1' (rotational.Speed): w = w_ref").
+  const std::vector<std::string>& equation_text() const { return equation_text_; }
+  /// "'J1' (rotational.Inertia): J*a = flange_a.tau + flange_b.tau" for residual row `row`.
+  std::string DescribeRow(int row) const;
+
+ private:
+  friend class Instance;
+  friend class Compiler;
+  CompiledModel() = default;
+
+  std::shared_ptr<sym::Context> ctx_;
+  structure::Schedule schedule_;
+  int n_ = 0;
+  int n_states_ = 0;
+  int n_params_ = 0;
+  int work_size_ = 0;
+  // Work array layout.
+  int time_slot_ = 0;
+  int initial_slot_ = 1;
+  int params_begin_ = 2;
+  int y_begin_ = 0;
+  int yp_begin_ = 0;
+  std::vector<int> pre_slots_, pre_source_slots_;  // pre(v) slot and the slot of v
+  Tape const_tape_;  // parameter-only nodes, once per run
+  Tape main_;        // assignments and residuals, every evaluation
+  Tape output_tape_;
+  std::vector<std::pair<int, double>> constants_;  // slot, value
+  std::vector<int> residual_slot_;                 // per row
+  std::vector<int> row_equation_;
+  std::vector<EventRelation> relations_;
+  std::vector<OutputSpec> outputs_;
+  sim::SparsityPattern pattern_;
+  std::vector<int> column_color_;
+  int n_colors_ = 0;
+  std::vector<int64_t> jac_source_;  // per nonzero: index into the tangent array
+  std::vector<std::string> unknown_names_;
+  std::vector<double> start_, nominal_;
+  std::vector<uint8_t> fixed_;
+  std::vector<std::string> equation_text_;
+};
+
+/// One run's evaluation state: work arrays, parameter values, modes. Implements sim::DaeSystem.
+class Instance final : public sim::DaeSystem {
+ public:
+  /// `params` holds every parameter's SI value, indexed as FlatSystem::parameters.
+  Instance(std::shared_ptr<const CompiledModel> model, const std::vector<double>& params);
+
+  int Size() const override { return model_->n_; }
+  int Residual(double t, const double* y, const double* yp, double* r) override;
+  int Jacobian(double t, double cj, const double* y, const double* yp, double* values) override;
+  const sim::SparsityPattern& Pattern() const override { return model_->pattern_; }
+  int NumRoots() const override { return static_cast<int>(model_->relations_.size()); }
+  int Roots(double t, const double* y, const double* yp, double* g) override;
+
+  /// Evaluates every relation's value at (t, y, yp) into its mode; returns how many changed.
+  /// `directions` (may be null) are IDA's root directions: a crossing in that direction decides
+  /// a relation whose operands are exactly equal.
+  int UpdateModes(double t, const double* y, const double* yp, const int* directions);
+  /// Copies every v into pre(v) (at the end of an event iteration).
+  void UpdatePre();
+  /// Sets whether initial() is 1.
+  void SetInitial(bool initial);
+  /// Evaluates the outputs at (t, y, yp) into `out` (size outputs().size()).
+  void Observe(double t, const double* y, const double* yp, double* out);
+  /// Every residual's value (after Residual), for diagnostics.
+  const CompiledModel& model() const { return *model_; }
+
+ private:
+  void Load(double t, const double* y, const double* yp);
+  std::shared_ptr<const CompiledModel> model_;
+  std::vector<double> work_;
+  std::vector<double> tangents_;
+};
+
+}  // namespace netdae::compile

@@ -1,0 +1,162 @@
+// solver/run/simulator.cc: the run loop. Between events relations hold their modes, so IDA sees a
+// smooth DAE; at a root the modes are re-evaluated until none changes (event iteration), and IDA
+// restarts from a consistent state.
+#include "solver/run/simulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+namespace netdae::run {
+
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// The `count` residual rows with the largest |r| / scale, described.
+std::string WorstEquations(compile::Instance& inst, double t, const std::vector<double>& y,
+                           const std::vector<double>& yp, int count) {
+  const compile::CompiledModel& m = inst.model();
+  std::vector<double> r(m.Size());
+  inst.Residual(t, y.data(), yp.data(), r.data());
+  std::vector<int> order(m.Size());
+  std::iota(order.begin(), order.end(), 0);
+  auto mag = [&](int i) { return std::isfinite(r[i]) ? std::fabs(r[i]) : HUGE_VAL; };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return mag(a) > mag(b); });
+  std::ostringstream os;
+  for (int k = 0; k < count && k < m.Size(); ++k) {
+    const int i = order[k];
+    os << "\n    " << m.DescribeRow(i) << "   residual " << r[i];
+  }
+  return os.str();
+}
+
+}  // namespace
+
+std::vector<double> MemorySink::Column(const std::string& name) const {
+  for (size_t j = 0; j < outputs_.size(); ++j) {
+    if (outputs_[j].name != name) continue;
+    std::vector<double> c;
+    c.reserve(rows_.size());
+    for (const auto& row : rows_) c.push_back(row[j]);
+    return c;
+  }
+  throw Error("no output '" + name + "' was recorded");
+}
+
+std::vector<double> OutputTimes(const RunOptions& o) {
+  if (!o.times.empty()) return o.times;
+  const double span = o.stop - o.start;
+  const double dt = o.interval > 0 ? o.interval : span / 500.0;
+  std::vector<double> t;
+  const long n = static_cast<long>(std::floor(span / dt + 1e-9));
+  t.reserve(n + 2);
+  for (long i = 0; i <= n; ++i) t.push_back(o.start + static_cast<double>(i) * dt);
+  if (t.back() < o.stop - 1e-12 * std::max(1.0, std::fabs(o.stop))) t.push_back(o.stop);
+  return t;
+}
+
+RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const std::vector<double>& params,
+                   const RunOptions& options, ResultSink& sink) {
+  RunResult res;
+  const auto t_begin = std::chrono::steady_clock::now();
+  compile::Instance inst(model, params);
+  const int n = model->Size();
+  std::vector<double> y = model->start(), yp(n, 0.0), id(n, 0.0);
+  for (int i = 0; i < model->NumStates(); ++i) id[i] = 1.0;
+
+  sim::IntegratorOptions io;
+  io.rtol = options.rtol;
+  io.atol_per_variable.resize(n);
+  for (int i = 0; i < n; ++i) io.atol_per_variable[i] = options.atol * model->nominal()[i];
+  io.max_step = options.max_step;
+  io.stop_time = options.stop;
+
+  const std::vector<double> times = OutputTimes(options);
+  const double t0 = options.start;
+  const double tout1 = times.size() > 1 ? times[1] : options.stop;
+
+  sink.Begin(model->outputs());
+  std::vector<double> out(model->outputs().size());
+  auto emit = [&](double t) {
+    inst.Observe(t, y.data(), yp.data(), out.data());
+    sink.Row(t, out);
+  };
+  auto fail = [&](const std::string& what, double t) {
+    std::ostringstream os;
+    os << what << " at t = " << t << " s\n  equations with the largest residuals:"
+       << WorstEquations(inst, t, y, yp, 10);
+    res.ok = false;
+    res.message = os.str();
+    res.t_end = t;
+    sink.End(false, res.message);
+    return res;
+  };
+
+  // Initialization: modes from the start values, then IDACalcIC, until the modes settle.
+  inst.SetInitial(true);
+  inst.UpdateModes(t0, y.data(), yp.data(), nullptr);
+  sim::Integrator ida(inst, t0, y, yp, id, io);
+  for (int iter = 0;; ++iter) {
+    const sim::CalcIcResult ic = ida.CalcIC(tout1, y.data(), yp.data());
+    if (!ic.ok) return fail("initialization failed (" + ic.flag_name + ": " + ic.message + ")", t0);
+    if (inst.UpdateModes(t0, y.data(), yp.data(), nullptr) == 0) break;
+    if (iter >= options.max_event_iterations) return fail("initial event iteration did not settle", t0);
+    ida.Reinit(t0, y, yp);
+  }
+  inst.UpdatePre();
+  inst.SetInitial(false);
+  const auto t_init = std::chrono::steady_clock::now();
+  res.init_seconds = Seconds(t_begin, t_init);
+
+  emit(t0);
+  size_t k = 1;
+  while (k < times.size()) {
+    const double tout = times[k];
+    const sim::AdvanceResult a = ida.AdvanceTo(tout, y.data(), yp.data());
+    if (options.progress) options.progress(a.t);
+    if (a.status == sim::AdvanceStatus::kFailed) {
+      res.stats = ida.Stats();
+      return fail("integration failed (" + a.flag_name + ": " + a.message + ")", a.t);
+    }
+    if (a.status == sim::AdvanceStatus::kRootFound) {
+      ++res.events;
+      bool changed = false;
+      for (int iter = 0;; ++iter) {
+        const int c = inst.UpdateModes(a.t, y.data(), yp.data(), iter == 0 ? a.roots.data() : nullptr);
+        if (c == 0) break;
+        changed = true;
+        if (iter >= options.max_event_iterations) {
+          std::string which;
+          for (size_t r = 0; r < a.roots.size(); ++r)
+            if (a.roots[r]) which += (which.empty() ? "'" : ", '") + model->relations()[r].text + "'";
+          return fail("event iteration did not settle (chattering crossing " + which + ")", a.t);
+        }
+        ida.Reinit(a.t, y, yp);
+        const sim::CalcIcResult ic = ida.CalcIC(std::min(options.stop, a.t + 1e-6 * std::max(1.0, std::fabs(a.t)) + 1e-10), y.data(), yp.data());
+        if (!ic.ok) return fail("re-initialization after an event failed (" + ic.flag_name + ")", a.t);
+      }
+      if (changed) inst.UpdatePre();
+      if (a.t >= tout) {
+        emit(tout);
+        ++k;
+      }
+      continue;
+    }
+    emit(a.t);
+    ++k;
+    if (a.status == sim::AdvanceStatus::kReachedStopTime) break;
+  }
+  res.ok = true;
+  res.t_end = options.stop;
+  res.stats = ida.Stats();
+  res.integrate_seconds = Seconds(t_init, std::chrono::steady_clock::now());
+  sink.End(true, "");
+  return res;
+}
+
+}  // namespace netdae::run

@@ -1,0 +1,216 @@
+// solver/structure/alias_elimination.cc: a union-find over variables whose links carry an affine
+// relation x = scale * parent + offset. Each accepted equation eliminates one class root.
+#include "solver/structure/alias_elimination.h"
+
+#include <unordered_set>
+
+namespace netdae::structure {
+
+namespace {
+
+using sym::Expr;
+using sym::Node;
+using sym::Op;
+
+// True if `e` contains no variables (only constants and parameters): constant in time.
+bool ParameterOnly(const Expr& e) {
+  if (e.IsBare()) return true;
+  std::vector<const Node*> u;
+  sym::CollectUnknowns(e, u);
+  if (!u.empty()) return false;
+  // time, initial() and pre() also make an expression non-constant.
+  std::vector<const Node*> stack{e.node()};
+  std::unordered_set<const Node*> seen;
+  while (!stack.empty()) {
+    const Node* n = stack.back();
+    stack.pop_back();
+    if (n->op == Op::kTime || n->op == Op::kInitial || n->op == Op::kPre) return false;
+    for (int i = 0; i < n->nargs; ++i)
+      if (seen.insert(n->args[i]).second) stack.push_back(n->args[i]);
+  }
+  return true;
+}
+
+// residual = sum coef_i * var_i + constant, with coefficients and constant parameter-only.
+struct AffineForm {
+  std::vector<std::pair<const Node*, Expr>> terms;  // at most two
+  Expr constant = 0.0;
+};
+
+// Decomposes small affine residuals in at most two variables; false for anything else.
+bool Decompose(const Expr& e, const Expr& factor, AffineForm& out, int depth) {
+  if (depth > 12) return false;
+  if (ParameterOnly(e)) {
+    out.constant = out.constant + factor * e;
+    return true;
+  }
+  switch (e.op()) {
+    case Op::kVar: {
+      for (auto& [v, c] : out.terms) {
+        if (v == e.node()) {
+          c = c + factor;
+          return true;
+        }
+      }
+      if (out.terms.size() == 2) return false;
+      out.terms.emplace_back(e.node(), factor);
+      return true;
+    }
+    case Op::kAdd: return Decompose(e.arg(0), factor, out, depth + 1) && Decompose(e.arg(1), factor, out, depth + 1);
+    case Op::kSub:
+      return Decompose(e.arg(0), factor, out, depth + 1) && Decompose(e.arg(1), -factor, out, depth + 1);
+    case Op::kNeg: return Decompose(e.arg(0), -factor, out, depth + 1);
+    case Op::kMul:
+      if (ParameterOnly(e.arg(0))) return Decompose(e.arg(1), factor * e.arg(0), out, depth + 1);
+      if (ParameterOnly(e.arg(1))) return Decompose(e.arg(0), factor * e.arg(1), out, depth + 1);
+      return false;
+    case Op::kDiv:
+      if (ParameterOnly(e.arg(1))) return Decompose(e.arg(0), factor / e.arg(1), out, depth + 1);
+      return false;
+    default: return false;
+  }
+}
+
+class AliasSets {
+ public:
+  AliasSets(const flatten::FlatSystem& flat, const std::vector<int>& score) : flat_(flat), score_(score) {}
+
+  // Root, scale and offset of x (x = scale * root + offset), with path compression.
+  AliasOf Find(const Node* x) {
+    auto it = link_.find(x);
+    if (it == link_.end()) return {x, Expr(1.0), Expr(0.0)};
+    AliasOf l = it->second;
+    if (l.root == nullptr) return l;
+    AliasOf up = Find(l.root);
+    AliasOf composed{up.root, l.scale * up.scale, l.scale * up.offset + l.offset};
+    link_[x] = composed;
+    return composed;
+  }
+
+  // Tries to use a*x (+ b*y) + c = 0 to eliminate one class root. False: keep the equation.
+  bool Absorb(const AffineForm& f) {
+    if (f.terms.empty()) return false;
+    // In terms of roots: sum coef_i * (scale_i * root_i + offset_i) + c = 0.
+    struct Term {
+      const Node* root;
+      Expr coef;
+    };
+    std::vector<Term> roots;
+    Expr constant = f.constant;
+    for (const auto& [v, c] : f.terms) {
+      if (Discrete(v)) return false;
+      const AliasOf r = Find(v);
+      constant = constant + c * r.offset;
+      if (r.root == nullptr) continue;
+      bool merged = false;
+      for (Term& t : roots) {
+        if (t.root == r.root) {
+          t.coef = t.coef + c * r.scale;
+          merged = true;
+        }
+      }
+      if (!merged) roots.push_back({r.root, c * r.scale});
+    }
+    if (roots.size() == 1) {
+      // coef * root + constant = 0: the root is fixed to a parameter expression.
+      if (!SafeCoefficient(roots[0].coef)) return false;
+      link_[roots[0].root] = {nullptr, Expr(0.0), (-constant) / roots[0].coef};
+      return true;
+    }
+    if (roots.size() != 2) return false;
+    // Eliminate the lower-scored root whose coefficient is a safe divisor.
+    int e = score_[roots[0].root->index] >= score_[roots[1].root->index] ? 1 : 0;
+    if (!SafeCoefficient(roots[e].coef)) e = 1 - e;
+    if (!SafeCoefficient(roots[e].coef)) return false;
+    const Term& gone = roots[e];
+    const Term& kept = roots[1 - e];
+    // gone = -(kept.coef * kept + constant) / gone.coef
+    link_[gone.root] = {kept.root, (-kept.coef) / gone.coef, (-constant) / gone.coef};
+    return true;
+  }
+
+  const std::unordered_map<const Node*, AliasOf>& links() const { return link_; }
+
+ private:
+  // Only a nonzero constant is divided by, so no parameter value can make an alias singular.
+  static bool SafeCoefficient(const Expr& c) { return c.IsConstant() && c.ConstantValue() != 0.0; }
+  bool Discrete(const Node* v) const { return flat_.variables[v->index].discrete; }
+
+  const flatten::FlatSystem& flat_;
+  const std::vector<int>& score_;
+  std::unordered_map<const Node*, AliasOf> link_;
+};
+
+// How much a variable is worth keeping: under der() (a state), fixed start, any start, own (not a
+// port's) variable.
+std::vector<int> KeepScores(const flatten::FlatSystem& flat) {
+  std::vector<int> score(flat.variables.size(), 0);
+  std::unordered_set<const Node*> seen;
+  for (const auto& eq : flat.equations) {
+    for (const Node* root : {eq.eq.lhs, eq.eq.rhs}) {
+      std::vector<const Node*> stack{root};
+      while (!stack.empty()) {
+        const Node* n = stack.back();
+        stack.pop_back();
+        if (!seen.insert(n).second) continue;
+        if (n->op == Op::kDer) {
+          const Node* v = n->args[0];
+          while (v->op == Op::kDer) v = v->args[0];
+          score[v->index] |= 8;
+        }
+        for (int i = 0; i < n->nargs; ++i) stack.push_back(n->args[i]);
+      }
+    }
+  }
+  for (size_t i = 0; i < flat.variables.size(); ++i) {
+    const auto& v = flat.variables[i];
+    if (v.fixed) score[i] |= 4;
+    if (v.has_start) score[i] |= 2;
+    const std::string local = v.component.empty() ? v.name : v.name.substr(v.component.size() + 1);
+    if (local.find('.') == std::string::npos) score[i] |= 1;
+  }
+  return score;
+}
+
+}  // namespace
+
+AliasResult EliminateAliases(const flatten::FlatSystem& flat) {
+  AliasResult out;
+  const std::vector<int> score = KeepScores(flat);
+  AliasSets sets(flat, score);
+  std::vector<char> absorbed(flat.equations.size(), 0);
+  for (size_t i = 0; i < flat.equations.size(); ++i) {
+    AffineForm f;
+    if (!Decompose(flat.equations[i].eq.Residual(), Expr(1.0), f, 0)) continue;
+    if (sets.Absorb(f)) {
+      absorbed[i] = 1;
+      ++out.removed_equations;
+    }
+  }
+  for (const auto& [v, link] : sets.links()) {
+    const AliasOf r = sets.Find(v);
+    out.aliases.emplace(v, r);
+    out.substitution.emplace(v, r.root ? r.scale * Expr(r.root) + r.offset : r.offset);
+  }
+  for (size_t i = 0; i < flat.equations.size(); ++i) {
+    if (absorbed[i]) continue;
+    const sym::Equation& eq = flat.equations[i].eq;
+    out.kept.push_back(static_cast<int>(i));
+    if (out.substitution.empty()) {
+      out.equations.push_back(eq);
+      continue;
+    }
+    const Expr l = sym::Substitute(eq.Lhs(), out.substitution);
+    const Expr r = sym::Substitute(eq.Rhs(), out.substitution);
+    sym::Context& ctx = *flat.ctx;
+    out.equations.push_back(sym::Equation{ctx.Lift(l), ctx.Lift(r)});
+  }
+  return out;
+}
+
+Expr Resolve(const AliasResult& aliases, const sym::Node* v) {
+  auto it = aliases.substitution.find(v);
+  return it == aliases.substitution.end() ? Expr(v) : it->second;
+}
+
+}  // namespace netdae::structure

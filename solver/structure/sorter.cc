@@ -1,0 +1,356 @@
+// solver/structure/sorter.cc: connects the symbolic layer to the integer-graph algorithms. The
+// graphs see only equation and unknown indices; expressions are consulted to differentiate the
+// equations Pantelides picks and to solve the ones BLT and tearing assign.
+#include "solver/structure/sorter.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include "solver/structure/blt.h"
+#include "solver/structure/dulmage_mendelsohn.h"
+#include "solver/structure/dummy_derivatives.h"
+#include "solver/structure/graph.h"
+#include "solver/structure/matching.h"
+#include "solver/structure/pantelides.h"
+#include "solver/structure/tearing.h"
+
+namespace netdae::structure {
+
+namespace {
+
+using sym::Expr;
+using sym::Node;
+using sym::Op;
+
+// The unknowns of the structural problem: kVar and kDer nodes, with derivative links.
+class UnknownIndex {
+ public:
+  explicit UnknownIndex(sym::Context& ctx) : ctx_(ctx) {}
+
+  int Of(const Node* n) {
+    auto it = index_.find(n);
+    if (it != index_.end()) return it->second;
+    int base = -1;
+    if (n->op == Op::kDer) base = Of(n->args[0]);  // der(x) needs x indexed first
+    const int i = static_cast<int>(nodes_.size());
+    nodes_.push_back(n);
+    index_.emplace(n, i);
+    derivative_.push_back(kUnmatched);
+    if (base >= 0) derivative_[base] = i;
+    return i;
+  }
+  int Find(const Node* n) const {
+    auto it = index_.find(n);
+    return it == index_.end() ? -1 : it->second;
+  }
+  // Registers a variable created by Pantelides as der(nodes[base]).
+  void AddDerivative(int base) {
+    const Node* d = ctx_.Intern(Op::kDer, 0, 0.0, nodes_[base], nullptr, nullptr);
+    Of(d);
+  }
+  const std::vector<const Node*>& nodes() const { return nodes_; }
+  const std::vector<int>& derivative() const { return derivative_; }
+
+ private:
+  sym::Context& ctx_;
+  std::vector<const Node*> nodes_;
+  std::vector<int> derivative_;
+  std::unordered_map<const Node*, int> index_;
+};
+
+std::vector<int> UnknownsOf(const sym::Equation& eq, UnknownIndex& idx) {
+  std::vector<const Node*> u;
+  sym::CollectUnknowns(Expr(eq.lhs), u);
+  sym::CollectUnknowns(Expr(eq.rhs), u);
+  std::vector<int> out;
+  out.reserve(u.size());
+  for (const Node* n : u) out.push_back(idx.Of(n));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// The base variable of a (possibly repeated) derivative node.
+const Node* BaseOf(const Node* n) {
+  while (n->op == Op::kDer) n = n->args[0];
+  return n;
+}
+
+std::string NameOf(const flatten::FlatSystem& flat, const Node* n) {
+  if (n->op == Op::kDer) return "der(" + NameOf(flat, n->args[0]) + ")";
+  return flat.variables[n->index].name;
+}
+
+// A solvable edge: the equation is linear in the unknown with a coefficient free of unknowns.
+bool Solvable(const sym::Equation& eq, const Node* v) {
+  const sym::SolveResult r = sym::LinearCoefficient(eq.Residual(), Expr(v));
+  if (!r.ok) return false;
+  std::vector<const Node*> u;
+  sym::CollectUnknowns(r.coefficient, u);
+  return u.empty();
+}
+
+class Sorter {
+ public:
+  explicit Sorter(const flatten::FlatSystem& flat) : flat_(flat), idx_(*flat.ctx) {}
+
+  Schedule Run() {
+    s_.ctx = flat_.ctx;
+    s_.aliases = EliminateAliases(flat_);
+    for (size_t k = 0; k < s_.aliases.kept.size(); ++k)
+      s_.equations.push_back({s_.aliases.equations[k], s_.aliases.kept[k], -1, 0});
+    s_.stats.flat_equations = static_cast<int>(flat_.equations.size());
+    s_.stats.flat_variables = static_cast<int>(flat_.variables.size());
+    s_.stats.aliases_removed = s_.aliases.removed_equations;
+
+    // Structural problem over the remaining equations.
+    std::vector<std::vector<int>> rows;
+    rows.reserve(s_.equations.size());
+    for (const auto& e : s_.equations) rows.push_back(UnknownsOf(e.eq, idx_));
+    const int n_vars = static_cast<int>(idx_.nodes().size());
+    BipartiteGraph graph(n_vars, rows);
+
+    const PantelidesResult reduced = Pantelides(graph, idx_.derivative());
+    if (!reduced.ok()) Fail(graph, reduced.singular_equations, reduced.singular_variables);
+    for (int v = n_vars; v < reduced.graph.NumVariables(); ++v) idx_.AddDerivative(reduced.derivative_of[v]);
+    NETDAE_CHECK(static_cast<int>(idx_.nodes().size()) == reduced.graph.NumVariables());
+    for (int e = reduced.num_original_equations; e < reduced.graph.NumEquations(); ++e) {
+      const int f = reduced.derived_from[e];
+      const sym::Equation& src = s_.equations[f].eq;
+      sym::Context& ctx = *flat_.ctx;
+      const sym::Equation d{ctx.Lift(sym::TimeDerivative(src.Lhs())), ctx.Lift(sym::TimeDerivative(src.Rhs()))};
+      s_.equations.push_back({d, s_.equations[f].flat_index, f, s_.equations[f].differentiations + 1});
+    }
+    s_.stats.differentiations = reduced.num_differentiations;
+
+    std::vector<int> priority(idx_.nodes().size(), 0);
+    for (size_t i = 0; i < idx_.nodes().size(); ++i) {
+      const Node* n = idx_.nodes()[i];
+      if (n->op == Op::kVar && flat_.variables[n->index].fixed) priority[i] = 1;
+    }
+    DummyDerivativeOptions ddo;
+    ddo.state_priority = priority;
+    const DummyDerivativeResult dd = SelectDummyDerivatives(reduced, ddo);
+    s_.stats.dummy_derivatives = static_cast<int>(dd.dummy_derivatives.size());
+    is_state_.assign(idx_.nodes().size(), 0);
+    for (int v : dd.states) is_state_[v] = 1;
+
+    // The final system on the true (symbolic) incidence, states known.
+    std::vector<std::vector<int>> final_rows;
+    final_rows.reserve(s_.equations.size());
+    for (const auto& e : s_.equations) {
+      std::vector<int> r = UnknownsOf(e.eq, idx_);
+      r.erase(std::remove_if(r.begin(), r.end(), [&](int v) { return IsState(v); }), r.end());
+      final_rows.push_back(std::move(r));
+    }
+    const int total_vars = static_cast<int>(idx_.nodes().size());
+    final_ = BipartiteGraph(total_vars, final_rows);
+    is_state_.resize(total_vars, 0);
+    std::vector<uint8_t> unknown(total_vars);
+    for (int v = 0; v < total_vars; ++v) unknown[v] = IsState(v) ? 0 : 1;
+    MatchingOptions mo;
+    mo.allowed_variables = unknown;
+    const Matching m = MaximumMatching(final_, mo);
+    int n_unknown = 0;
+    for (uint8_t u : unknown) n_unknown += u;
+    if (!m.CoversEquations() || m.size != n_unknown) {
+      const DmDecomposition dm = DulmageMendelsohn(final_, unknown);
+      Fail(final_, dm.over_equations.empty() ? dm.under_equations : dm.over_equations,
+           dm.over_equations.empty() ? dm.under_variables : dm.over_variables);
+    }
+
+    // States, in the order their variables were first met.
+    for (int v = 0; v < total_vars; ++v) {
+      if (!IsState(v)) continue;
+      state_row_[v] = static_cast<int>(s_.unknowns.size());
+      s_.unknowns.push_back({idx_.nodes()[v], idx_.nodes()[idx_.derivative()[v]]});
+      derivative_row_[idx_.derivative()[v]] = state_row_[v];
+    }
+    s_.num_states = static_cast<int>(s_.unknowns.size());
+    s_.stats.states = s_.num_states;
+
+    const BltResult blt = SortBlt(final_, m);
+    for (int b = 0; b < blt.NumBlocks(); ++b) EmitBlock(blt.BlockEquations(b), blt.BlockVariables(b));
+    s_.stats.algebraic = static_cast<int>(s_.unknowns.size()) - s_.num_states;
+    return std::move(s_);
+  }
+
+ private:
+  bool IsState(int v) const { return v < static_cast<int>(is_state_.size()) && is_state_[v]; }
+
+  [[noreturn]] void Fail(const BipartiteGraph& g, const std::vector<int>& eqs, const std::vector<int>& vars) {
+    (void)g;
+    std::vector<const Node*> var_nodes;
+    for (int v : vars) var_nodes.push_back(idx_.nodes()[v]);
+    const bool over = eqs.size() > vars.size() || vars.empty();
+    std::ostringstream msg;
+    // Components whose equations conflict, and whose variables are involved.
+    std::vector<std::string> eq_components;
+    for (int e : eqs) {
+      const int fi = s_.equations[e].flat_index;
+      const std::string c = fi >= 0 ? flat_.equations[fi].origin.component : "";
+      if (!c.empty() && std::find(eq_components.begin(), eq_components.end(), c) == eq_components.end())
+        eq_components.push_back(c);
+    }
+    if (over) {
+      // "The motion of X is prescribed by both A and B": a kinematic over-determination where the
+      // conflicting equations come from components other than the body whose motion they fix.
+      std::string body;
+      for (const Node* n : var_nodes) {
+        const Node* base = BaseOf(n);
+        const auto& fv = flat_.variables[base->index];
+        if ((fv.unit == "rad" || fv.unit == "m") && fv.name.rfind(fv.component + ".", 0) == 0) {
+          const std::string local = fv.name.substr(fv.component.size() + 1);
+          if (local.find('.') == std::string::npos) {
+            body = fv.component;
+            break;
+          }
+        }
+      }
+      std::vector<std::string> sources;
+      for (const auto& c : eq_components)
+        if (c != body) sources.push_back(c);
+      if (!body.empty() && sources.size() >= 2) {
+        msg << "over-determined: the motion of " << body << " is prescribed by both ";
+        for (size_t i = 0; i < sources.size(); ++i) {
+          if (i) msg << (i + 1 == sources.size() ? " and " : ", ");
+          msg << "'" << sources[i] << "' (" << TypeOf(sources[i]) << ")";
+        }
+        msg << "; remove one source or put a compliance between them";
+      } else {
+        msg << "over-determined: " << eqs.size() << " equations determine only " << vars.size()
+            << " unknowns; remove the redundant or conflicting equations";
+      }
+    } else {
+      msg << "under-determined: nothing determines ";
+      for (size_t i = 0; i < var_nodes.size() && i < 10; ++i) msg << (i ? ", " : "") << NameOf(flat_, var_nodes[i]);
+      if (var_nodes.size() > 10) msg << ", ... (" << var_nodes.size() << " in all)";
+      msg << " (" << vars.size() << " unknowns, " << eqs.size()
+          << " equations); connect the free port, add a boundary condition or fix the variable";
+    }
+    msg << "\n  equations involved:";
+    for (size_t i = 0; i < eqs.size() && i < 20; ++i) msg << "\n    " << DescribeEquation(flat_, s_, eqs[i]);
+    if (eqs.size() > 20) msg << "\n    ... (" << eqs.size() << " in all)";
+    if (!var_nodes.empty()) {
+      msg << "\n  unknowns involved:";
+      for (size_t i = 0; i < var_nodes.size() && i < 20; ++i) msg << (i ? ", " : " ") << NameOf(flat_, var_nodes[i]);
+    }
+    throw Error(msg.str());
+  }
+
+  std::string TypeOf(const std::string& component) const {
+    for (const auto& e : flat_.equations)
+      if (e.origin.component == component) return e.origin.type;
+    return "?";
+  }
+
+  int AlgebraicRow(const Node* v) {
+    const int i = idx_.Find(v);
+    auto it = derivative_row_.find(i);
+    if (it != derivative_row_.end()) return it->second;  // der(state) torn: its residual is the state's row
+    const int row = static_cast<int>(s_.unknowns.size());
+    s_.unknowns.push_back({v, nullptr});
+    return row;
+  }
+
+  void Assign(int eq, const Node* v, const Expr& value) {
+    Statement st;
+    st.kind = Statement::Kind::kAssign;
+    st.target = v;
+    st.value = value;
+    st.equation = eq;
+    s_.statements.push_back(st);
+    ++s_.stats.explicit_assignments;
+    auto it = derivative_row_.find(idx_.Find(v));
+    if (it != derivative_row_.end()) {
+      Statement r;
+      r.kind = Statement::Kind::kStateResidual;
+      r.row = it->second;
+      r.equation = eq;
+      s_.statements.push_back(r);
+    }
+  }
+
+  void Residual(int eq, int row) {
+    Statement st;
+    st.kind = Statement::Kind::kResidual;
+    st.value = s_.equations[eq].eq.Residual();
+    st.row = row;
+    st.equation = eq;
+    s_.statements.push_back(st);
+  }
+
+  void EmitBlock(std::span<const int> eqs, std::span<const int> vars) {
+    BlockInfo info;
+    for (int v : vars) info.variables.push_back(idx_.nodes()[v]);
+    info.equations.assign(eqs.begin(), eqs.end());
+    if (eqs.size() == 1) {
+      const Node* v = idx_.nodes()[vars[0]];
+      const sym::Equation& eq = s_.equations[eqs[0]].eq;
+      if (Solvable(eq, v)) {
+        Assign(eqs[0], v, sym::SolveFor(eq, Expr(v)).value);
+        s_.blocks.push_back(std::move(info));
+        return;
+      }
+    }
+    // Tear: solvable flags for this block's edges only.
+    std::vector<uint8_t> solvable(final_.NumEdges(), 0);
+    std::set<int> in_block(vars.begin(), vars.end());
+    for (int e : eqs) {
+      for (int k = final_.EdgeBegin(e); k < final_.EdgeEnd(e); ++k) {
+        const int v = final_.EdgeVar(k);
+        if (in_block.count(v)) solvable[k] = Solvable(s_.equations[e].eq, idx_.nodes()[v]) ? 1 : 0;
+      }
+    }
+    const TearingResult t = TearBlock(final_, eqs, vars, solvable);
+    std::vector<int> rows;
+    for (int v : t.tear_variables) {
+      rows.push_back(AlgebraicRow(idx_.nodes()[v]));
+      info.tears.push_back(idx_.nodes()[v]);
+    }
+    for (const auto& [e, v] : t.assignments) {
+      const Node* n = idx_.nodes()[v];
+      Assign(e, n, sym::SolveFor(s_.equations[e].eq, Expr(n)).value);
+    }
+    for (size_t k = 0; k < t.residual_equations.size(); ++k) Residual(t.residual_equations[k], rows[k]);
+    info.torn = true;
+    ++s_.stats.algebraic_blocks;
+    s_.stats.largest_block = std::max(s_.stats.largest_block, static_cast<int>(eqs.size()));
+    s_.blocks.push_back(std::move(info));
+  }
+
+  const flatten::FlatSystem& flat_;
+  UnknownIndex idx_;
+  Schedule s_;
+  BipartiteGraph final_;
+  std::vector<uint8_t> is_state_;
+  std::unordered_map<int, int> state_row_;
+  std::unordered_map<int, int> derivative_row_;  // unknown index of der(state) -> state row
+};
+
+}  // namespace
+
+std::string DescribeEquation(const flatten::FlatSystem& flat, const Schedule& schedule, int i) {
+  const SortedEquation& se = schedule.equations[i];
+  std::string out;
+  if (se.flat_index >= 0) {
+    const auto& o = flat.equations[se.flat_index].origin;
+    if (!o.component.empty()) out = "'" + o.component + "' (" + o.type + "): ";
+    else out = o.type + ": ";
+    out += o.text;
+  } else {
+    out = sym::ToString(se.eq);
+  }
+  if (se.differentiations > 0) out += " [differentiated " + std::to_string(se.differentiations) + "x]";
+  return out;
+}
+
+Schedule Sort(const flatten::FlatSystem& flat) {
+  Sorter s(flat);
+  return s.Run();
+}
+
+}  // namespace netdae::structure
