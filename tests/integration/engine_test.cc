@@ -56,3 +56,87 @@ TEST(Engine, TwoInertiasAndASpringOscillateAtTheAnalyticFrequency) {
 
 }  // namespace
 }  // namespace netdae::testing
+
+namespace netdae::testing {
+namespace {
+
+TEST(Engine, ExactSpeedSourceDrivingAnInertiaIsIndexReduced) {
+  Pipeline p;
+  p.Add("ref", "signal.Sine");
+  p.Add("speed", "rotational.Speed", {{"exact", true}});
+  p.Add("J", "rotational.Inertia");
+  p.Connect({"ref.y", "speed.w_ref"});
+  p.Connect({"speed.flange", "J.flange_a"});
+  p.Set("ref.amplitude", 2.0);
+  p.Set("ref.f", 0.5);
+  p.Set("J.J", 3.0);
+  p.Build({"J.w", "J.flange_b.tau", "speed.flange.tau", "J.phi"});
+  EXPECT_GE(p.schedule.stats.differentiations, 1);
+  EXPECT_EQ(p.compiled->NumStates(), 1);  // only the angle: the speed is prescribed
+  run::RunOptions o;
+  o.stop = 2.0;
+  o.interval = 0.01;
+  o.rtol = 1e-8;
+  o.atol = 1e-10;
+  run::MemorySink sink;
+  const run::RunResult r = p.Run(o, sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto w = sink.Column("J.w");
+  const auto tau = sink.Column("speed.flange.tau");
+  const auto phi = sink.Column("J.phi");
+  const double om = 2 * M_PI * 0.5;
+  for (size_t i = 0; i < w.size(); i += 10) {
+    const double t = sink.times()[i];
+    EXPECT_NEAR(w[i], 2.0 * std::sin(om * t), 1e-8) << t;
+    // The source's flange torque accelerates the inertia: tau_into_source = -J dw/dt.
+    EXPECT_NEAR(tau[i], -3.0 * 2.0 * om * std::cos(om * t), 1e-6) << t;
+    EXPECT_NEAR(phi[i], 2.0 / om * (1 - std::cos(om * t)), 1e-6) << t;
+  }
+}
+
+// The Cartesian pendulum as user equations with a Lagrange multiplier (index 3).
+class Pendulum final : public model::Component {
+ public:
+  explicit Pendulum(model::ComponentContext& ctx) : Component(ctx) {
+    const sym::Expr L = DeclareParameter("L", 1.0, "m", "length");
+    const sym::Expr g = DeclareParameter("g", 9.81, "m/s^2", "gravity");
+    const sym::Expr x = DeclareVariable("x", "m", "x", {.start = 0.6, .fixed = true, .output = true});
+    const sym::Expr y = DeclareVariable("y", "m", "y", {.start = -0.8, .output = true});
+    const sym::Expr vx = DeclareVariable("vx", "m/s", "vx", {.start = 0.0, .fixed = true});
+    const sym::Expr vy = DeclareVariable("vy", "m/s", "vy", {.start = 0.0});
+    const sym::Expr lambda = DeclareVariable("lambda", "N/m", "multiplier");
+    AddEquation(sym::der(x) == vx);
+    AddEquation(sym::der(y) == vy);
+    AddEquation(sym::der(vx) == -lambda * x);
+    AddEquation(sym::der(vy) == -lambda * y - g);
+    AddEquation(x * x + y * y == L * L);
+  }
+};
+
+TEST(Engine, CartesianPendulumIndexThreeIsReducedAndKeepsItsLength) {
+  Pipeline p;
+  model::ComponentContext cc(*p.ctx, "pend", "Pendulum");
+  p.root.AdoptChild(std::make_unique<Pendulum>(cc));
+  p.Build({"pend.x", "pend.y"});
+  // The constraint twice, der(x) = vx and der(y) = vy once each.
+  EXPECT_EQ(p.schedule.stats.differentiations, 4);
+  EXPECT_EQ(p.compiled->NumStates(), 2);
+  run::RunOptions o;
+  o.stop = 3.0;
+  o.interval = 0.01;
+  o.rtol = 1e-8;
+  o.atol = 1e-10;
+  run::MemorySink sink;
+  const run::RunResult r = p.Run(o, sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto x = sink.Column("pend.x"), y = sink.Column("pend.y");
+  for (size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i] * x[i] + y[i] * y[i], 1.0, 1e-6);
+  // Released at rest at x = 0.6 (y = -0.8), it swings through the bottom (y = -L) to x = -0.6
+  // and back: energy is conserved, so it never rises above its release height.
+  EXPECT_LT(*std::min_element(y.begin(), y.end()), -0.9999);
+  EXPECT_NEAR(*std::max_element(y.begin(), y.end()), -0.8, 1e-3);
+  EXPECT_NEAR(*std::min_element(x.begin(), x.end()), -0.6, 1e-3);
+}
+
+}  // namespace
+}  // namespace netdae::testing
