@@ -1,0 +1,524 @@
+// solver/sim/integrator.cc: the IDA + KLU set-up, the C callbacks into DaeSystem, and the result
+// bookkeeping (statistics across re-initializations, messages for failures).
+#include "solver/sim/integrator.h"
+
+#include <ida/ida.h>
+#include <ida/ida_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "core/base/error.h"
+#include "solver/sim/csc_matrix.h"
+#include "solver/sim/sundials_raii.h"
+
+namespace netdae::sim {
+namespace {
+
+std::string FlagName(int flag) {
+  // IDAGetReturnFlagName mallocs the string it returns; the caller frees it.
+  char* name = IDAGetReturnFlagName(flag);
+  std::string out = name != nullptr ? name : "IDA flag " + std::to_string(flag);
+  std::free(name);
+  return out;
+}
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+// The counters IDA resets on IDAReInit.
+struct Counts {
+  long steps = 0, residual_evals = 0, jacobian_evals = 0, linear_solver_setups = 0;
+  long nonlinear_iterations = 0, nonlinear_conv_failures = 0, error_test_failures = 0;
+  long root_evals = 0;
+};
+
+}  // namespace
+
+struct Integrator::Impl {
+  DaeSystem* system = nullptr;
+  int n = 0;
+  int num_roots = 0;
+  bool has_id = false;
+  bool check_finite = true;
+  double t_last = 0.0;  // time of the last returned state
+  double t_init = 0.0;  // time of the last IDAInit / IDAReInit
+  bool stepped_since_init = false;
+  // IDAReInit zeroes IDA's own counters, but the linear solver interface zeroes its Jacobian count
+  // only when the next IDASolve or IDACalcIC starts; until then the old count must not be summed.
+  bool solver_used_since_init = false;
+  bool stop_time_set = false;
+  double stop_time = 0.0;
+  std::vector<double> init_y, init_yp;  // last (re)initial values, for CalcIC's retry
+  std::vector<int> root_info;
+  Counts base;  // totals from before the last IDAReInit
+  long reinits = 0;
+
+  // Callback diagnostics, reported only if IDA then fails.
+  std::string callback_error;  // a caught exception
+  int nonfinite_index = -1;    // first residual entry found NaN or inf
+  double nonfinite_t = 0.0;
+  SolverMessages messages;
+
+  // Owned SUNDIALS objects, in creation order (destroyed in reverse).
+  ContextPtr ctx;
+  NVectorPtr yy, yp, id, atol, constraints;
+  MatrixPtr jac;
+  LinearSolverPtr klu;
+  IdaMemoryPtr mem;
+
+  void* Mem() const { return mem.get(); }
+  void Check(int flag, const char* what) const;
+  Counts CurrentCounts() const;
+  void ClearDiagnostics();
+  std::string Diagnostics() const;
+  void ReinitInternal(double t, const double* y, const double* yp);
+
+  // C callbacks: each catches everything and answers with a SUNDIALS return code.
+  static int ResidualFn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* data) noexcept;
+  static int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector rr,
+                        SUNMatrix jac, void* data, N_Vector, N_Vector, N_Vector) noexcept;
+  static int RootFn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g, void* data) noexcept;
+  void RecordException(const char* where, const std::exception* e) noexcept;
+};
+
+void Integrator::Impl::Check(int flag, const char* what) const {
+  if (flag >= 0) return;
+  std::string text = std::string("IDA set-up: ") + what + " failed (" + FlagName(flag) + ")";
+  if (!messages.last_error.empty()) text += ": " + messages.last_error;
+  throw Error(text);
+}
+
+Counts Integrator::Impl::CurrentCounts() const {
+  Counts c;
+  if (!solver_used_since_init) return c;
+  void* m = Mem();
+  IDAGetNumSteps(m, &c.steps);
+  IDAGetNumResEvals(m, &c.residual_evals);
+  IDAGetNumJacEvals(m, &c.jacobian_evals);
+  IDAGetNumLinSolvSetups(m, &c.linear_solver_setups);
+  IDAGetNumNonlinSolvIters(m, &c.nonlinear_iterations);
+  IDAGetNumNonlinSolvConvFails(m, &c.nonlinear_conv_failures);
+  IDAGetNumErrTestFails(m, &c.error_test_failures);
+  if (num_roots > 0) IDAGetNumGEvals(m, &c.root_evals);
+  return c;
+}
+
+void Integrator::Impl::ClearDiagnostics() {
+  callback_error.clear();
+  nonfinite_index = -1;
+  messages.Clear();
+}
+
+std::string Integrator::Impl::Diagnostics() const {
+  std::string text = messages.last_error;
+  auto append = [&text](const std::string& more) {
+    if (!text.empty()) text += "; ";
+    text += more;
+  };
+  if (!callback_error.empty()) append(callback_error);
+  if (nonfinite_index >= 0) {
+    append("residual entry " + std::to_string(nonfinite_index) +
+           " was not finite at t = " + Num(nonfinite_t));
+  }
+  return text;
+}
+
+void Integrator::Impl::ReinitInternal(double t, const double* y, const double* yp_values) {
+  const Counts c = CurrentCounts();
+  base.steps += c.steps;
+  base.residual_evals += c.residual_evals;
+  base.jacobian_evals += c.jacobian_evals;
+  base.linear_solver_setups += c.linear_solver_setups;
+  base.nonlinear_iterations += c.nonlinear_iterations;
+  base.nonlinear_conv_failures += c.nonlinear_conv_failures;
+  base.error_test_failures += c.error_test_failures;
+  base.root_evals += c.root_evals;
+  ++reinits;
+  std::copy(y, y + n, NV_DATA_S(yy.get()));
+  std::copy(yp_values, yp_values + n, NV_DATA_S(yp.get()));
+  Check(IDAReInit(Mem(), t, yy.get(), yp.get()), "IDAReInit");
+  init_y.assign(y, y + n);
+  init_yp.assign(yp_values, yp_values + n);
+  t_init = t_last = t;
+  stepped_since_init = false;
+  solver_used_since_init = false;
+  // IDAReInit keeps the stop time in some SUNDIALS versions and not in others: set it again.
+  if (stop_time_set && stop_time > t) Check(IDASetStopTime(Mem(), stop_time), "IDASetStopTime");
+}
+
+void Integrator::Impl::RecordException(const char* where, const std::exception* e) noexcept {
+  try {
+    callback_error =
+        std::string(where) + " threw " +
+        (e != nullptr ? std::string("'") + e->what() + "'" : "a non-standard exception");
+  } catch (...) {
+    // No memory for the text; the fatal return code still stops IDA.
+  }
+}
+
+int Integrator::Impl::ResidualFn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr,
+                                 void* data) noexcept {
+  auto* impl = static_cast<Impl*>(data);
+  try {
+    const int rc = impl->system->Residual(t, NV_DATA_S(yy), NV_DATA_S(yp), NV_DATA_S(rr));
+    if (rc != kOk || !impl->check_finite) return rc;
+    const double* r = NV_DATA_S(rr);
+    for (int i = 0; i < impl->n; ++i) {
+      if (!std::isfinite(r[i])) {
+        impl->nonfinite_index = i;
+        impl->nonfinite_t = t;
+        return kRecoverable;
+      }
+    }
+    return kOk;
+  } catch (const std::exception& e) {
+    impl->RecordException("the residual", &e);
+  } catch (...) {
+    impl->RecordException("the residual", nullptr);
+  }
+  return kFatal;
+}
+
+int Integrator::Impl::JacobianFn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp,
+                                 N_Vector /*rr*/, SUNMatrix jac, void* data, N_Vector, N_Vector,
+                                 N_Vector) noexcept {
+  auto* impl = static_cast<Impl*>(data);
+  try {
+    WritePattern(impl->system->Pattern(), jac);
+    return impl->system->Jacobian(t, cj, NV_DATA_S(yy), NV_DATA_S(yp), SM_DATA_S(jac));
+  } catch (const std::exception& e) {
+    impl->RecordException("the Jacobian", &e);
+  } catch (...) {
+    impl->RecordException("the Jacobian", nullptr);
+  }
+  return kFatal;
+}
+
+int Integrator::Impl::RootFn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g,
+                             void* data) noexcept {
+  auto* impl = static_cast<Impl*>(data);
+  try {
+    // IDA treats any nonzero return as fatal (IDA_RTFUNC_FAIL).
+    return impl->system->Roots(t, NV_DATA_S(yy), NV_DATA_S(yp), g);
+  } catch (const std::exception& e) {
+    impl->RecordException("a root function", &e);
+  } catch (...) {
+    impl->RecordException("a root function", nullptr);
+  }
+  return kFatal;
+}
+
+Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
+                       std::span<const double> yp0, std::span<const double> id,
+                       const IntegratorOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.system = &system;
+  s.n = system.Size();
+  const int n = s.n;
+  if (n < 1) throw Error("Integrator: the system has no unknowns");
+  const std::string bad = CheckPattern(system.Pattern(), n);
+  if (!bad.empty()) throw Error("Integrator: Jacobian sparsity pattern: " + bad);
+  auto check_size = [n](size_t size, const char* what) {
+    if (size != static_cast<size_t>(n)) {
+      throw Error(std::string("Integrator: ") + what + " has " + std::to_string(size) +
+                  " entries, the system has " + std::to_string(n) + " unknowns");
+    }
+  };
+  check_size(y0.size(), "y0");
+  check_size(yp0.size(), "yp0");
+  if (!id.empty()) check_size(id.size(), "the id vector");
+  if (!options.atol_per_variable.empty()) {
+    check_size(options.atol_per_variable.size(), "atol_per_variable");
+  }
+  if (!options.constraints.empty()) check_size(options.constraints.size(), "constraints");
+  s.num_roots = system.NumRoots();
+  if (!options.root_directions.empty() &&
+      options.root_directions.size() != static_cast<size_t>(s.num_roots)) {
+    throw Error("Integrator: root_directions has " +
+                std::to_string(options.root_directions.size()) + " entries for " +
+                std::to_string(s.num_roots) + " root functions");
+  }
+  if (options.suppress_algebraic_error && id.empty()) {
+    throw Error("Integrator: suppress_algebraic_error needs the differential/algebraic id vector");
+  }
+  s.has_id = !id.empty();
+  s.check_finite = options.check_finite_residual;
+  s.t_last = s.t_init = t0;
+  s.init_y.assign(y0.begin(), y0.end());
+  s.init_yp.assign(yp0.begin(), yp0.end());
+  s.root_info.assign(static_cast<size_t>(s.num_roots), 0);
+
+  s.ctx = MakeContext();
+  SUNContext ctx = s.ctx.get();
+  // Kernels go in before IDAInit: IDA clones its internal vectors from yy and copies the ops.
+  auto make_vector = [&]() {
+    NVectorPtr v = MakeSerialVector(n, ctx);
+    if (options.fast_kernels) InstallFastKernels(v.get(), options.reduction_order);
+    return v;
+  };
+  s.yy = make_vector();
+  s.yp = make_vector();
+  std::copy(y0.begin(), y0.end(), NV_DATA_S(s.yy.get()));
+  std::copy(yp0.begin(), yp0.end(), NV_DATA_S(s.yp.get()));
+
+  s.mem = MakeIdaMemory(ctx);
+  void* mem = s.Mem();
+  s.Check(IDASetErrHandlerFn(mem, CaptureSolverMessage, &s.messages), "IDASetErrHandlerFn");
+  s.Check(IDAInit(mem, Impl::ResidualFn, t0, s.yy.get(), s.yp.get()), "IDAInit");
+  if (options.atol_per_variable.empty()) {
+    s.Check(IDASStolerances(mem, options.rtol, options.atol), "IDASStolerances");
+  } else {
+    s.atol = make_vector();
+    std::copy(options.atol_per_variable.begin(), options.atol_per_variable.end(),
+              NV_DATA_S(s.atol.get()));
+    s.Check(IDASVtolerances(mem, options.rtol, s.atol.get()), "IDASVtolerances");
+  }
+  s.Check(IDASetUserData(mem, &s), "IDASetUserData");
+
+  const SparsityPattern& pattern = system.Pattern();
+  s.jac = MakeSparseMatrix(n, pattern.nnz(), ctx);
+  s.klu = MakeKluSolver(s.yy.get(), s.jac.get(), ctx);
+  s.Check(IDASetLinearSolver(mem, s.klu.get(), s.jac.get()), "IDASetLinearSolver");
+  s.Check(IDASetJacFn(mem, Impl::JacobianFn), "IDASetJacFn");
+
+  if (s.has_id) {
+    s.id = make_vector();
+    std::copy(id.begin(), id.end(), NV_DATA_S(s.id.get()));
+    s.Check(IDASetId(mem, s.id.get()), "IDASetId");
+  }
+  if (options.suppress_algebraic_error) {
+    s.Check(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
+  }
+  if (!options.constraints.empty()) {
+    s.constraints = make_vector();
+    std::copy(options.constraints.begin(), options.constraints.end(),
+              NV_DATA_S(s.constraints.get()));
+    s.Check(IDASetConstraints(mem, s.constraints.get()), "IDASetConstraints");
+  }
+  if (options.max_num_steps > 0) {
+    s.Check(IDASetMaxNumSteps(mem, options.max_num_steps), "IDASetMaxNumSteps");
+  }
+  if (options.max_step > 0) s.Check(IDASetMaxStep(mem, options.max_step), "IDASetMaxStep");
+  if (options.min_step > 0) s.Check(IDASetMinStep(mem, options.min_step), "IDASetMinStep");
+  if (options.initial_step > 0) {
+    s.Check(IDASetInitStep(mem, options.initial_step), "IDASetInitStep");
+  }
+  if (options.max_order > 0) s.Check(IDASetMaxOrd(mem, options.max_order), "IDASetMaxOrd");
+  if (options.max_nonlinear_iterations > 0) {
+    s.Check(IDASetMaxNonlinIters(mem, options.max_nonlinear_iterations), "IDASetMaxNonlinIters");
+  }
+  if (options.max_convergence_failures > 0) {
+    s.Check(IDASetMaxConvFails(mem, options.max_convergence_failures), "IDASetMaxConvFails");
+  }
+  if (options.max_error_test_failures > 0) {
+    s.Check(IDASetMaxErrTestFails(mem, options.max_error_test_failures), "IDASetMaxErrTestFails");
+  }
+  if (options.ic_max_iterations > 0) {
+    s.Check(IDASetMaxNumItersIC(mem, options.ic_max_iterations), "IDASetMaxNumItersIC");
+  }
+  if (options.ic_max_jacobians > 0) {
+    s.Check(IDASetMaxNumJacsIC(mem, options.ic_max_jacobians), "IDASetMaxNumJacsIC");
+  }
+  if (options.ic_max_step_reductions > 0) {
+    s.Check(IDASetMaxNumStepsIC(mem, options.ic_max_step_reductions), "IDASetMaxNumStepsIC");
+  }
+  if (s.num_roots > 0) {
+    s.Check(IDARootInit(mem, s.num_roots, Impl::RootFn), "IDARootInit");
+    if (!options.root_directions.empty()) {
+      std::vector<int> directions = options.root_directions;  // IDA takes a non-const pointer
+      s.Check(IDASetRootDirection(mem, directions.data()), "IDASetRootDirection");
+    }
+    if (!options.warn_inactive_roots) {
+      s.Check(IDASetNoInactiveRootWarn(mem), "IDASetNoInactiveRootWarn");
+    }
+  }
+  if (std::isfinite(options.stop_time)) SetStopTime(options.stop_time);
+}
+
+Integrator::~Integrator() = default;
+Integrator::Integrator(Integrator&&) noexcept = default;
+Integrator& Integrator::operator=(Integrator&&) noexcept = default;
+
+int Integrator::Size() const { return impl_->n; }
+
+double Integrator::t() const { return impl_->t_last; }
+
+CalcIcResult Integrator::CalcIC(double tout1, double* y, double* yp) {
+  Impl& s = *impl_;
+  CalcIcResult result;
+  if (!s.has_id) {
+    result.flag = IDA_ILL_INPUT;
+    result.flag_name = FlagName(IDA_ILL_INPUT);
+    result.message = "CalcIC needs the differential/algebraic id vector";
+    return result;
+  }
+  s.ClearDiagnostics();
+  s.solver_used_since_init = true;
+  int flag = IDACalcIC(s.Mem(), IDA_YA_YDP_INIT, tout1);
+  if (flag < 0 && flag != IDA_ILL_INPUT && flag != IDA_MEM_NULL && flag != IDA_NO_MALLOC) {
+    // IDACalcIC may have moved its iterate: start the retry from the same guess.
+    std::string first = FlagName(flag) + ": " + s.Diagnostics();
+    const std::vector<double> guess_y = s.init_y;
+    const std::vector<double> guess_yp = s.init_yp;
+    s.ReinitInternal(s.t_init, guess_y.data(), guess_yp.data());
+    --s.reinits;  // internal, not the caller's re-initialization
+    s.ClearDiagnostics();
+    IDASetLineSearchOffIC(s.Mem(), SUNTRUE);
+    s.solver_used_since_init = true;
+    flag = IDACalcIC(s.Mem(), IDA_YA_YDP_INIT, tout1);
+    IDASetLineSearchOffIC(s.Mem(), SUNFALSE);
+    result.retried_without_line_search = true;
+    if (flag < 0) result.message = "with line search: " + first + "; without: ";
+  }
+  result.flag = flag;
+  result.flag_name = FlagName(flag);
+  if (flag < 0) {
+    result.message += s.Diagnostics();
+    return result;
+  }
+  s.Check(IDAGetConsistentIC(s.Mem(), s.yy.get(), s.yp.get()), "IDAGetConsistentIC");
+  const double* ycons = NV_DATA_S(s.yy.get());
+  const double* ypcons = NV_DATA_S(s.yp.get());
+  if (y != nullptr) std::copy(ycons, ycons + s.n, y);
+  if (yp != nullptr) std::copy(ypcons, ypcons + s.n, yp);
+  result.ok = true;
+  return result;
+}
+
+AdvanceResult Integrator::AdvanceTo(double tout, double* y, double* yp) {
+  Impl& s = *impl_;
+  AdvanceResult result;
+  auto copy_out = [&]() {
+    const double* ycur = NV_DATA_S(s.yy.get());
+    const double* ypcur = NV_DATA_S(s.yp.get());
+    if (y != nullptr) std::copy(ycur, ycur + s.n, y);
+    if (yp != nullptr) std::copy(ypcur, ypcur + s.n, yp);
+  };
+  // IDA refuses a first tout equal to t0 ("tout too close to t0"); the answer is the initial state.
+  if (!s.stepped_since_init && tout == s.t_init) {
+    result.status = AdvanceStatus::kReachedTout;
+    result.t = tout;
+    result.flag_name = FlagName(IDA_SUCCESS);
+    copy_out();
+    return result;
+  }
+  s.ClearDiagnostics();
+  double tret = s.t_last;
+  s.solver_used_since_init = true;
+  const int flag = IDASolve(s.Mem(), tout, &tret, s.yy.get(), s.yp.get(), IDA_NORMAL);
+  s.stepped_since_init = true;
+  result.flag = flag;
+  result.flag_name = FlagName(flag);
+  result.t = tret;
+  s.t_last = tret;
+  switch (flag) {
+    case IDA_SUCCESS:
+      result.status = AdvanceStatus::kReachedTout;
+      break;
+    case IDA_TSTOP_RETURN:
+      result.status = AdvanceStatus::kReachedStopTime;
+      s.stop_time_set = false;
+      break;
+    case IDA_ROOT_RETURN:
+      result.status = AdvanceStatus::kRootFound;
+      IDAGetRootInfo(s.Mem(), s.root_info.data());
+      result.roots = s.root_info;
+      break;
+    default:
+      result.status = AdvanceStatus::kFailed;
+      result.message = s.Diagnostics();
+      break;
+  }
+  copy_out();
+  return result;
+}
+
+void Integrator::Reinit(double t, std::span<const double> y, std::span<const double> yp) {
+  Impl& s = *impl_;
+  if (y.size() != static_cast<size_t>(s.n) || yp.size() != static_cast<size_t>(s.n)) {
+    throw Error("Integrator::Reinit: state has " + std::to_string(y.size()) + " / " +
+                std::to_string(yp.size()) + " entries, the system has " + std::to_string(s.n));
+  }
+  s.ClearDiagnostics();
+  s.ReinitInternal(t, y.data(), yp.data());
+}
+
+void Integrator::SetStopTime(double t_stop) {
+  Impl& s = *impl_;
+  s.Check(IDASetStopTime(s.Mem(), t_stop), "IDASetStopTime");
+  s.stop_time_set = true;
+  s.stop_time = t_stop;
+}
+
+void Integrator::ClearStopTime() {
+  Impl& s = *impl_;
+  if (!s.stop_time_set) return;
+  // SUNDIALS 6.4 has no IDAClearStopTime; a stop time beyond any reachable time is the same.
+  const double far = s.stop_time >= s.t_last ? std::numeric_limits<double>::max()
+                                             : -std::numeric_limits<double>::max();
+  s.Check(IDASetStopTime(s.Mem(), far), "IDASetStopTime");
+  s.stop_time_set = false;
+}
+
+bool Integrator::GetDky(double t, int k, double* dky) const {
+  const Impl& s = *impl_;
+  // A vector wrapped around the caller's array (N_VMake_Serial does not copy or own it).
+  NVectorPtr out(N_VMake_Serial(s.n, dky, s.ctx.get()));
+  if (!out) return false;
+  InstallFastKernels(out.get());
+  return IDAGetDky(s.Mem(), t, k, out.get()) == IDA_SUCCESS;
+}
+
+std::vector<double> Integrator::WeightedLocalErrors() const {
+  const Impl& s = *impl_;
+  NVectorPtr weights = MakeSerialVector(s.n, s.ctx.get());
+  NVectorPtr errors = MakeSerialVector(s.n, s.ctx.get());
+  std::vector<double> out(static_cast<size_t>(s.n), 0.0);
+  if (IDAGetErrWeights(s.Mem(), weights.get()) != IDA_SUCCESS ||
+      IDAGetEstLocalErrors(s.Mem(), errors.get()) != IDA_SUCCESS) {
+    return out;
+  }
+  const double* w = NV_DATA_S(weights.get());
+  const double* e = NV_DATA_S(errors.get());
+  for (int i = 0; i < s.n; ++i) out[i] = std::fabs(e[i]) * w[i];
+  return out;
+}
+
+IntegratorStats Integrator::Stats() const {
+  const Impl& s = *impl_;
+  const Counts c = s.CurrentCounts();
+  IntegratorStats st;
+  st.steps = s.base.steps + c.steps;
+  st.residual_evals = s.base.residual_evals + c.residual_evals;
+  st.jacobian_evals = s.base.jacobian_evals + c.jacobian_evals;
+  st.linear_solver_setups = s.base.linear_solver_setups + c.linear_solver_setups;
+  st.nonlinear_iterations = s.base.nonlinear_iterations + c.nonlinear_iterations;
+  st.nonlinear_conv_failures = s.base.nonlinear_conv_failures + c.nonlinear_conv_failures;
+  st.error_test_failures = s.base.error_test_failures + c.error_test_failures;
+  st.root_evals = s.base.root_evals + c.root_evals;
+  st.reinits = s.reinits;
+  void* m = s.Mem();
+  IDAGetLastOrder(m, &st.last_order);
+  IDAGetCurrentOrder(m, &st.current_order);
+  IDAGetLastStep(m, &st.last_step);
+  IDAGetCurrentStep(m, &st.current_step);
+  IDAGetCurrentTime(m, &st.current_time);
+  IDAGetActualInitStep(m, &st.actual_initial_step);
+  return st;
+}
+
+}  // namespace netdae::sim

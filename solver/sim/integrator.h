@@ -1,0 +1,173 @@
+// solver/sim/integrator.h: Integrator, SUNDIALS IDA with the KLU sparse direct solver on a
+// DaeSystem: consistent initial conditions, output by interpolation, roots, re-initialization.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "solver/sim/dae_system.h"
+#include "solver/sim/fast_nvector.h"
+
+namespace netdae::sim {
+
+/// Integrator settings. Zero means "IDA's default" for every count and step size below.
+struct IntegratorOptions {
+  double rtol = 1e-6;
+  /// Absolute tolerance for every variable, unless atol_per_variable is given.
+  double atol = 1e-8;
+  /// One absolute tolerance per variable (size DaeSystem::Size()); overrides atol when non-empty.
+  std::vector<double> atol_per_variable;
+  double max_step = 0.0;      // largest |h|
+  double min_step = 0.0;      // smallest |h| before IDA gives up
+  double initial_step = 0.0;  // first |h|; 0 lets IDA estimate it
+  /// Steps IDA may take inside one AdvanceTo call (IDA counts per IDASolve call; its default 500
+  /// is far too small for output intervals that span a long, stiff transient).
+  long max_num_steps = 100000;
+  int max_order = 0;  // 1..5
+  int max_nonlinear_iterations = 0;
+  int max_convergence_failures = 0;
+  int max_error_test_failures = 0;
+  /// Leave the algebraic variables (id 0) out of the local error test (IDASetSuppressAlg). Needs
+  /// the id vector. Usually right for index-reduced models, whose algebraic variables can be poorly
+  /// scaled; it also hides their errors, so it is off by default.
+  bool suppress_algebraic_error = false;
+  /// Per variable: 0 free, 1 keep >= 0, 2 keep > 0, -1 keep <= 0, -2 keep < 0 (IDASetConstraints:
+  /// a step whose corrector violates one is retried smaller). Empty: none.
+  std::vector<double> constraints;
+  /// Initial stop time (IDASetStopTime); infinite means none. See Integrator::SetStopTime.
+  double stop_time = std::numeric_limits<double>::infinity();
+  /// Per root function: +1 report only rising crossings, -1 only falling ones, 0 both. Empty:
+  /// both for all. A root function that starts at exactly zero is made inactive until it moves
+  /// away from zero (IDA's rule); IDA's warning about it is silenced unless this is set.
+  std::vector<int> root_directions;
+  bool warn_inactive_roots = false;
+  /// Treat a non-finite residual value (NaN or inf from, say, sqrt of a negative) as a
+  /// recoverable error, so IDA retries with a smaller step instead of diverging. Costs one pass
+  /// over the residual per evaluation.
+  bool check_finite_residual = true;
+  /// netdae's optimized N_Vector kernels (see fast_nvector.h); off only to benchmark the stock
+  /// ones.
+  bool fast_kernels = true;
+  ReductionOrder reduction_order = ReductionOrder::kSequential;
+  /// IDACalcIC limits; 0 = IDA's defaults (10 Newton iterations, 4 Jacobians, 5 step reductions).
+  int ic_max_iterations = 0;
+  int ic_max_jacobians = 0;
+  int ic_max_step_reductions = 0;
+};
+
+/// Counters since construction, summed over every Reinit (IDA itself resets them on IDAReInit),
+/// and the step state at the last return.
+struct IntegratorStats {
+  long steps = 0;
+  long residual_evals = 0;
+  long jacobian_evals = 0;
+  long linear_solver_setups = 0;
+  long nonlinear_iterations = 0;
+  long nonlinear_conv_failures = 0;
+  long error_test_failures = 0;
+  long root_evals = 0;
+  long reinits = 0;
+  int last_order = 0;         // order of the last successful step
+  int current_order = 0;      // order to be tried next
+  double last_step = 0.0;     // size of the last successful step
+  double current_step = 0.0;  // size to be tried next
+  double current_time = 0.0;  // IDA's internal time (ahead of the last output time)
+  double actual_initial_step = 0.0;
+};
+
+/// What AdvanceTo did.
+enum class AdvanceStatus {
+  kReachedTout,      // y, yp are the solution at tout (interpolated)
+  kRootFound,        // y, yp are at the root time t < tout; roots says which function crossed
+  kReachedStopTime,  // y, yp are at the stop time (which was before tout, or equal to it)
+  kFailed,           // IDA gave up; y, yp are at the last time reached
+};
+
+struct AdvanceResult {
+  AdvanceStatus status = AdvanceStatus::kFailed;
+  /// The time y, yp refer to (tout, the root, the stop time, or where IDA stopped).
+  double t = 0.0;
+  /// kRootFound only: per root function, +1 crossed rising, -1 falling, 0 did not cross.
+  std::vector<int> roots;
+  int flag = 0;           // IDASolve's return value
+  std::string flag_name;  // IDAGetReturnFlagName, e.g. "IDA_CONV_FAIL"
+  /// kFailed only: IDA's own message ("At t = ... the corrector convergence failed repeatedly
+  /// ..."), and what a callback reported (a thrown exception, a non-finite residual entry).
+  std::string message;
+  bool ok() const { return status != AdvanceStatus::kFailed; }
+};
+
+struct CalcIcResult {
+  bool ok = false;
+  int flag = 0;
+  std::string flag_name;
+  std::string message;
+  /// The first attempt failed and the second, with IDA's line search off, was used.
+  bool retried_without_line_search = false;
+};
+
+/// IDA + KLU on one DaeSystem. The system must outlive the integrator and is called from the
+/// thread that calls the integrator. Movable, not copyable; everything SUNDIALS is owned inside.
+class Integrator {
+ public:
+  /// Sets up IDA at t0 with y(t0) = y0 and y'(t0) = yp0. id marks each variable differential
+  /// (1.0, y' appears) or algebraic (0.0); it may be empty, but CalcIC and
+  /// suppress_algebraic_error need it. Throws netdae::Error on sizes that do not match the system
+  /// or options IDA rejects.
+  Integrator(DaeSystem& system, double t0, std::span<const double> y0, std::span<const double> yp0,
+             std::span<const double> id, const IntegratorOptions& options = {});
+  ~Integrator();
+  Integrator(Integrator&&) noexcept;
+  Integrator& operator=(Integrator&&) noexcept;
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
+
+  int Size() const;
+
+  /// Makes the state given at construction or the last Reinit consistent: solves for the
+  /// algebraic y and the differential y' with the differential y held (IDACalcIC with
+  /// IDA_YA_YDP_INIT); on failure retries from the same guess with the line search off. tout1 is
+  /// the first output time: IDA takes its direction and scale from it, so it must differ from t.
+  /// On success the integrator starts from the consistent values, which are also copied to y and
+  /// yp when those are non-null.
+  CalcIcResult CalcIC(double tout1, double* y = nullptr, double* yp = nullptr);
+
+  /// Integrates towards tout (IDA_NORMAL: IDA steps past tout and interpolates back, so output
+  /// times do not shorten the steps) and writes the state at the returned time into y and yp
+  /// (either may be null). After kRootFound, call again with the same tout to go on (or Reinit).
+  AdvanceResult AdvanceTo(double tout, double* y, double* yp);
+
+  /// Restarts at (t, y, yp) after a discontinuity (IDAReInit): history, step size and order are
+  /// dropped, the root functions and options stay. Follow with CalcIC if y may be inconsistent.
+  void Reinit(double t, std::span<const double> y, std::span<const double> yp);
+
+  /// IDA will not step past t_stop and AdvanceTo returns kReachedStopTime there. The stop time is
+  /// used once: after it has been reached, integration beyond it needs no further call.
+  void SetStopTime(double t_stop);
+  /// Removes a stop time that has not been reached yet.
+  void ClearStopTime();
+
+  /// The k-th derivative (0 <= k <= current order) of IDA's interpolating polynomial at t; false
+  /// if IDA refuses (t before the start of the last step, k too large). IDA 6.4 extrapolates
+  /// beyond its current time without complaint, so keep t within the last step.
+  bool GetDky(double t, int k, double* dky) const;
+
+  /// Per variable, |estimated local error| * error weight for the last step: IDA's error test
+  /// compares the WRMS norm of these (times an order-dependent constant) with 1, so the largest
+  /// entries name the variables that limit the step size. Allocates; for diagnostics.
+  std::vector<double> WeightedLocalErrors() const;
+
+  IntegratorStats Stats() const;
+
+  /// Time of the last returned state (t0 before the first AdvanceTo).
+  double t() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace netdae::sim
