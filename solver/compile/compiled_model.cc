@@ -83,6 +83,9 @@ class Compiler {
       }
       m_.pre_source_slots_.push_back(src);
     }
+    // Outputs, pre() sources and initial equations share one tape run after the main tape, so a
+    // node computed for one is valid for all.
+    EmitInitEquations();
     m_.work_size_ = next_;
     StartValues();
     Sparsity();
@@ -200,6 +203,47 @@ class Compiler {
     }
   }
 
+  // Fixed start values become equations var = start (through the alias of an eliminated
+  // variable); the netlist's initial equations are added as written.
+  void EmitInitEquations() {
+    for (size_t i = 0; i < flat_.variables.size(); ++i) {
+      const auto& fv = flat_.variables[i];
+      if (!fv.fixed || !fv.has_start) continue;
+      const Node* v = flat_.ctx->VariableExpr(static_cast<int>(i)).node();
+      auto it = slot_.find(v);
+      const sym::Expr value = it != slot_.end() ? sym::Expr(v) : structure::Resolve(s_.aliases, v);
+      InitEquation ie;
+      ie.text = fv.name + " = " + sym::ToString(sym::Expr(fv.start)) + " (fixed start of " + fv.name + ")";
+      ie.component = fv.component;
+      ie.variable = static_cast<int>(i);
+      ie.fixed_start = true;
+      AddInitRow(ie, value - fv.start);
+    }
+    for (const auto& e : flat_.initial_equations) {
+      InitEquation ie;
+      ie.text = e.origin.text + " (initial equation)";
+      ie.component = e.origin.component;
+      const sym::Expr l = sym::Substitute(e.eq.Lhs(), s_.aliases.substitution);
+      const sym::Expr r = sym::Substitute(e.eq.Rhs(), s_.aliases.substitution);
+      AddInitRow(ie, l - r);
+    }
+  }
+
+  void AddInitRow(InitEquation ie, const sym::Expr& residual) {
+    std::vector<const Node*> unknowns;
+    sym::CollectUnknowns(residual, unknowns);
+    for (const Node* u : unknowns) {
+      if (!slot_.count(u))
+        throw Error("initial equation '" + ie.text + "' uses '" + sym::ToString(sym::Expr(u)) +
+                        "', which the sorted model does not compute (only states, their derivatives and the model's "
+                        "variables can appear)",
+                    Location{.component = ie.component});
+    }
+    ie.slot = Emit(residual);
+    ie.constant = const_[ie.slot] != 0;
+    m_.init_equations_.push_back(ie);
+  }
+
   void StartValues() {
     // Start values may sit on an eliminated alias of the kept variable: x = k*r + c gives
     // r = (x - c)/k when k and c are plain numbers.
@@ -246,7 +290,7 @@ class Compiler {
     std::vector<std::vector<int>> deps(m_.work_size_);
     for (int i = 0; i < m_.n_; ++i) {
       deps[m_.y_begin_ + i] = {i};
-      deps[m_.yp_begin_ + i] = {i};
+      deps[m_.yp_begin_ + i] = {m_.n_ + i};
     }
     auto merge = [&](std::vector<int>& out, const std::vector<int>& in) {
       if (in.empty()) return;
@@ -255,7 +299,11 @@ class Compiler {
       std::set_union(out.begin(), out.end(), in.begin(), in.end(), std::back_inserter(u));
       out.swap(u);
     };
-    for (const Instr& ins : m_.main_.code()) {
+    std::vector<const Instr*> code;
+    for (const Instr& ins : m_.main_.code()) code.push_back(&ins);
+    for (const Instr& ins : m_.output_tape_.code()) code.push_back(&ins);
+    for (const Instr* insp : code) {
+      const Instr& ins = *insp;
       std::vector<int>& d = deps[ins.dst];
       switch (ins.op) {
         case TOp::kLt:
@@ -302,11 +350,16 @@ class Compiler {
           break;
       }
     }
-    // Rows and columns.
+    // Rows and columns. The iteration matrix merges column j of y and of y'.
+    m_.row_columns_.clear();
+    for (int r = 0; r < m_.n_; ++r) m_.row_columns_.push_back(deps[m_.residual_slot_[r]]);
+    for (const auto& ie : m_.init_equations_) m_.row_columns_.push_back(deps[ie.slot]);
     std::vector<std::vector<int>> cols_of_row(m_.n_);
     std::vector<std::vector<int>> rows_of_col(m_.n_);
     for (int r = 0; r < m_.n_; ++r) {
-      cols_of_row[r] = deps[m_.residual_slot_[r]];
+      for (int c : m_.row_columns_[r]) cols_of_row[r].push_back(c % m_.n_);
+      std::sort(cols_of_row[r].begin(), cols_of_row[r].end());
+      cols_of_row[r].erase(std::unique(cols_of_row[r].begin(), cols_of_row[r].end()), cols_of_row[r].end());
       for (int c : cols_of_row[r]) rows_of_col[c].push_back(r);
     }
     sim::SparsityPattern& p = m_.pattern_;
@@ -464,6 +517,41 @@ void Instance::UpdatePre() {
   const auto& m = *model_;
   m.output_tape_.Run(work_.data());
   for (size_t i = 0; i < m.pre_slots_.size(); ++i) work_[m.pre_slots_[i]] = work_[m.pre_source_slots_[i]];
+}
+
+void Instance::InitResiduals(double t, const double* y, const double* yp, double* r, double* g) {
+  Load(t, y, yp);
+  const CompiledModel& m = *model_;
+  m.main_.Run(work_.data());
+  m.output_tape_.Run(work_.data());
+  for (int i = 0; i < m.n_; ++i) r[i] = work_[m.residual_slot_[i]];
+  for (size_t k = 0; k < m.init_equations_.size(); ++k) g[k] = work_[m.init_equations_[k].slot];
+}
+
+void Instance::InitTangents(double t, const double* y, const double* yp, const std::vector<int>& color, int n_colors) {
+  const CompiledModel& m = *model_;
+  Load(t, y, yp);
+  m.main_.Run(work_.data());
+  m.output_tape_.Run(work_.data());
+  const int k = std::max(n_colors, 1);
+  if (init_colors_ != k) {
+    init_tangents_.assign(static_cast<size_t>(m.work_size_) * k, 0.0);
+    init_colors_ = k;
+  }
+  for (int j = 0; j < 2 * m.n_; ++j) {
+    const int slot = j < m.n_ ? m.y_begin_ + j : m.yp_begin_ + (j - m.n_);
+    double* d = init_tangents_.data() + static_cast<size_t>(slot) * k;
+    std::fill(d, d + k, 0.0);
+    if (color[j] >= 0) d[color[j]] = 1.0;
+  }
+  m.main_.RunTangents(work_.data(), init_tangents_.data(), k);
+  m.output_tape_.RunTangents(work_.data(), init_tangents_.data(), k);
+}
+
+double Instance::RowTangent(int row, int color) const {
+  const CompiledModel& m = *model_;
+  const int slot = row < m.n_ ? m.residual_slot_[row] : m.init_equations_[row - m.n_].slot;
+  return init_tangents_[static_cast<size_t>(slot) * init_colors_ + color];
 }
 
 void Instance::SetInitial(bool initial) { work_[model_->initial_slot_] = initial ? 1.0 : 0.0; }

@@ -30,6 +30,17 @@ struct OutputSpec {
   int slot = -1;
 };
 
+/// An equation of the initial system beyond the DAE: a fixed start value or a netlist "initial"
+/// equation. Its residual is evaluated after the main tape.
+struct InitEquation {
+  std::string text;       // "J1.w = 10 (fixed start of J1.w)", "der(fw.w) = 0 (initial equation)"
+  std::string component;  // who asked for it
+  int variable = -1;      // flat variable index for a fixed start, else -1
+  bool fixed_start = false;
+  int slot = -1;          // residual slot
+  bool constant = false;  // no unknown in it: only checked, never solved for
+};
+
 /// Everything needed to evaluate a model, immutable and shareable between threads.
 class CompiledModel {
  public:
@@ -58,6 +69,12 @@ class CompiledModel {
   const std::vector<std::string>& equation_text() const { return equation_text_; }
   /// "'J1' (rotational.Inertia): J*a = flange_a.tau + flange_b.tau" for residual row `row`.
   std::string DescribeRow(int row) const;
+  /// The initial system's extra equations.
+  const std::vector<InitEquation>& init_equations() const { return init_equations_; }
+  /// Unknown columns (y and y' separately: y_j is j, y'_j is n + j) of residual row r, and of
+  /// initial equation k (row n + k), ascending.
+  const std::vector<int>& RowColumns(int row) const { return row_columns_[row]; }
+  int NumRows() const { return static_cast<int>(row_columns_.size()); }
 
  private:
   friend class Instance;
@@ -79,7 +96,7 @@ class CompiledModel {
   std::vector<int> pre_slots_, pre_source_slots_;  // pre(v) slot and the slot of v
   Tape const_tape_;  // parameter-only nodes, once per run
   Tape main_;        // assignments and residuals, every evaluation
-  Tape output_tape_;
+  Tape output_tape_;  // outputs, pre() sources and initial equations, after the main tape
   std::vector<std::pair<int, double>> constants_;  // slot, value
   std::vector<int> residual_slot_;                 // per row
   std::vector<int> row_equation_;
@@ -93,6 +110,8 @@ class CompiledModel {
   std::vector<double> start_, nominal_;
   std::vector<uint8_t> fixed_;
   std::vector<std::string> equation_text_;
+  std::vector<InitEquation> init_equations_;
+  std::vector<std::vector<int>> row_columns_;
 };
 
 /// One run's evaluation state: work arrays, parameter values, modes. Implements sim::DaeSystem.
@@ -118,6 +137,12 @@ class Instance final : public sim::DaeSystem {
   void SetInitial(bool initial);
   /// Evaluates the outputs at (t, y, yp) into `out` (size outputs().size()).
   void Observe(double t, const double* y, const double* yp, double* out);
+  /// Residuals of the DAE (r, size n) and of the initial equations (g, size init_equations()).
+  void InitResiduals(double t, const double* y, const double* yp, double* r, double* g);
+  /// Tangent sweep for the initial system: column j < n seeds y_j, n <= j < 2n seeds y'_{j-n},
+  /// with colour color[j] (-1: not seeded). Afterwards RowTangent(row, c) is d(row)/d(colour c).
+  void InitTangents(double t, const double* y, const double* yp, const std::vector<int>& color, int n_colors);
+  double RowTangent(int row, int color) const;
   /// Every residual's value (after Residual), for diagnostics.
   const CompiledModel& model() const { return *model_; }
 
@@ -126,6 +151,8 @@ class Instance final : public sim::DaeSystem {
   std::shared_ptr<const CompiledModel> model_;
   std::vector<double> work_;
   std::vector<double> tangents_;
+  std::vector<double> init_tangents_;
+  int init_colors_ = 0;
 };
 
 }  // namespace netdae::compile

@@ -3,6 +3,8 @@
 // restarts from a consistent state.
 #include "solver/run/simulator.h"
 
+#include "solver/run/initializer.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -97,17 +99,28 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
     return res;
   };
 
-  // Initialization: modes from the start values, then IDACalcIC, until the modes settle.
+  // Initialization: modes from the start values, then the initial system, until the modes settle.
   inst.SetInitial(true);
   inst.UpdateModes(t0, y.data(), yp.data(), nullptr);
-  sim::Integrator ida(inst, t0, y, yp, id, io);
+  InitOptions init_options;
+  init_options.t0 = t0;
   for (int iter = 0;; ++iter) {
-    const sim::CalcIcResult ic = ida.CalcIC(tout1, y.data(), yp.data());
-    if (!ic.ok) return fail("initialization failed (" + ic.flag_name + ": " + ic.message + ")", t0);
+    InitReport rep = Initialize(inst, init_options);
+    y = rep.y;
+    yp = rep.yp;
+    if (!rep.ok) {
+      res.ok = false;
+      res.message = "initialization failed at t = " + std::to_string(t0) + " s\n" + rep.Format();
+      res.t_end = t0;
+      sink.End(false, res.message);
+      return res;
+    }
+    res.init_warnings = rep.warnings;
     if (inst.UpdateModes(t0, y.data(), yp.data(), nullptr) == 0) break;
     if (iter >= options.max_event_iterations) return fail("initial event iteration did not settle", t0);
-    ida.Reinit(t0, y, yp);
   }
+  (void)tout1;
+  sim::Integrator ida(inst, t0, y, yp, id, io);
   inst.UpdatePre();
   inst.SetInitial(false);
   const auto t_init = std::chrono::steady_clock::now();

@@ -296,16 +296,17 @@ class Sorter {
         return;
       }
     }
-    // Tear: solvable flags for this block's edges only.
-    std::vector<uint8_t> solvable(final_.NumEdges(), 0);
+    // Tear: solvable flags for this block's edges only (one array for all blocks, so the cost
+    // stays proportional to the block).
+    if (solvable_.size() != static_cast<size_t>(final_.NumEdges())) solvable_.assign(final_.NumEdges(), 0);
     std::set<int> in_block(vars.begin(), vars.end());
     for (int e : eqs) {
       for (int k = final_.EdgeBegin(e); k < final_.EdgeEnd(e); ++k) {
         const int v = final_.EdgeVar(k);
-        if (in_block.count(v)) solvable[k] = Solvable(s_.equations[e].eq, idx_.nodes()[v]) ? 1 : 0;
+        if (in_block.count(v)) solvable_[k] = Solvable(s_.equations[e].eq, idx_.nodes()[v]) ? 1 : 0;
       }
     }
-    const TearingResult t = TearBlock(final_, eqs, vars, solvable);
+    const TearingResult t = TearBlock(final_, eqs, vars, solvable_);
     std::vector<int> rows;
     for (int v : t.tear_variables) {
       rows.push_back(AlgebraicRow(idx_.nodes()[v]));
@@ -326,6 +327,7 @@ class Sorter {
   UnknownIndex idx_;
   Schedule s_;
   BipartiteGraph final_;
+  std::vector<uint8_t> solvable_;
   std::vector<uint8_t> is_state_;
   std::unordered_map<int, int> state_row_;
   std::unordered_map<int, int> derivative_row_;  // unknown index of der(state) -> state row

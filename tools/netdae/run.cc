@@ -1,0 +1,111 @@
+// tools/netdae/run.cc: `netdae run MODEL.json [-o OUT.csv|OUT.h5] [--stop T] [--set P=V]... [--stats]`.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "solver/results/writers.h"
+#include "tools/netdae/commands.h"
+#include "tools/netdae/session.h"
+
+namespace netdae::cli {
+
+CLI::App* AddRun(CLI::App& app, RunArgs& args) {
+  CLI::App* c = app.add_subcommand("run", "Simulate a netlist and write the results.");
+  c->add_option("model", args.model, "netlist (.json)")->required();
+  c->add_option("-o,--output", args.output, "result file, .csv or .h5 (default: MODEL_res.csv here)");
+  c->add_option("--stop", args.stop, "stop time [s], overriding the experiment's");
+  c->add_option("--set", args.sets, "override a parameter: PATH=VALUE, e.g. fw.J=0.74 (repeatable)");
+  c->add_flag("--stats", args.stats, "print solver statistics and where the time went");
+  c->add_flag("-q,--quiet", args.quiet, "no progress line");
+  c->footer("Example: netdae run examples/two_inertias.json -o out.csv --set spring.c=200 --stats");
+  return c;
+}
+
+namespace {
+
+// A progress line on standard error, only on a terminal and only once the run has taken a second.
+class Progress {
+ public:
+  Progress(double start, double stop, bool enabled)
+      : start_(start), stop_(stop), enabled_(enabled && isatty(2)), t0_(std::chrono::steady_clock::now()) {}
+  void Update(double t) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - t0_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    const double frac = stop_ > start_ ? (t - start_) / (stop_ - start_) : 1.0;
+    std::fprintf(stderr, "\r  t = %.6g s of %.6g s (%3.0f%%)", t, stop_, 100.0 * frac);
+    shown_ = true;
+  }
+  ~Progress() {
+    if (shown_) std::fprintf(stderr, "\r%60s\r", "");
+  }
+
+ private:
+  double start_, stop_;
+  bool enabled_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point t0_, last_;
+};
+
+}  // namespace
+
+int RunRun(const RunArgs& args) {
+  const Library lib = Library::Load();
+  netlist::LoadOptions lo;
+  lo.sets = ParseSets(args.sets);
+  const Session s = OpenSession(lib, args.model, lo, /*compile=*/true);
+  PrintWarnings(s.loaded.warnings);
+  run::RunOptions ro = RunOptionsOf(s.loaded.experiment);
+  if (args.stop >= 0) {
+    if (args.stop <= ro.start) throw Error("--stop must be after the start time " + std::to_string(ro.start));
+    ro.stop = args.stop;
+    std::vector<double> kept;
+    for (double t : ro.times)
+      if (t <= ro.stop) kept.push_back(t);
+    ro.times = kept;
+  }
+  std::string out = args.output;
+  if (out.empty()) out = std::filesystem::path(args.model).stem().string() + "_res.csv";
+
+  results::RunInfo info;
+  info.model_name = s.loaded.name;
+  for (size_t i = 0; i < s.loaded.flat.parameters.size(); ++i)
+    info.parameters.emplace_back(s.loaded.flat.parameters[i].name, s.loaded.parameter_values[i]);
+  std::unique_ptr<run::ResultSink> sink = results::OpenWriter(out, info);
+
+  Progress progress(ro.start, ro.stop, !args.quiet);
+  ro.progress = [&](double t) { progress.Update(t); };
+  const run::RunResult r = run::Simulate(s.compiled, s.loaded.parameter_values, ro, *sink);
+  const double build = s.load_seconds + s.sort_seconds + s.compile_seconds;
+  if (args.stats || !r.ok) {
+    const auto& st = r.stats;
+    std::cerr << "statistics:\n"
+              << "  unknowns (IDA): " << s.compiled->Size() << " (" << s.compiled->NumStates() << " states)\n"
+              << "  steps: " << st.steps << "\n"
+              << "  residual evaluations: " << st.residual_evals << "\n"
+              << "  Jacobian evaluations: " << st.jacobian_evals << " (" << s.compiled->NumColors()
+              << " colours)\n"
+              << "  Newton iterations: " << st.nonlinear_iterations << "\n"
+              << "  Newton convergence failures: " << st.nonlinear_conv_failures << "\n"
+              << "  error test failures: " << st.error_test_failures << "\n"
+              << "  events: " << r.events << "\n"
+              << "  time: build " << build << " s (load " << s.load_seconds << ", sort " << s.sort_seconds
+              << ", compile " << s.compile_seconds << "), initialize " << r.init_seconds << " s, integrate "
+              << r.integrate_seconds << " s\n";
+    if (r.ok && r.integrate_seconds > 0)
+      std::cerr << "  speed: " << (ro.stop - ro.start) / r.integrate_seconds << " simulated s per wall s\n";
+  }
+  if (!r.ok) {
+    PrintError(r.message);
+    std::cerr << "netdae: partial results (up to t = " << r.t_end << " s) are in " << out << "\n";
+    return kExitSimFailure;
+  }
+  if (!args.quiet) std::cerr << "netdae: results written to " << out << "\n";
+  return kExitOk;
+}
+
+}  // namespace netdae::cli
