@@ -49,6 +49,7 @@ struct FlatSystem {
   std::vector<FlatParameter> parameters;  // index == sym parameter index
   std::vector<FlatEquation> equations;
   std::vector<FlatEquation> initial_equations;
+  std::vector<model::WhenClause> when_clauses;
   std::vector<std::string> warnings;
   int num_components = 0;
 

@@ -143,6 +143,30 @@ void Component::AddInitialEquation(const sym::Equation& eq, std::string text) {
   initial_equations_.push_back({eq, std::move(o)});
 }
 
+void Component::AddWhen(const sym::Expr& condition, std::vector<std::pair<sym::Expr, sym::Expr>> assignments,
+                        std::vector<std::pair<sym::Expr, sym::Expr>> reinits, std::string text) {
+  WhenClause w;
+  w.condition = condition;
+  w.assignments = std::move(assignments);
+  w.reinits = std::move(reinits);
+  w.origin = {instance_, type_, static_cast<int>(when_clauses_.size()),
+              text.empty() ? "when " + sym::ToString(condition) : std::move(text)};
+  when_clauses_.push_back(std::move(w));
+}
+
+void Component::AddSampled(const sym::Expr& start, const sym::Expr& interval,
+                           std::vector<std::pair<sym::Expr, sym::Expr>> assignments, std::string text) {
+  WhenClause w;
+  w.sampled = true;
+  w.sample_start = start;
+  w.sample_interval = interval;
+  w.assignments = std::move(assignments);
+  w.origin = {instance_, type_, static_cast<int>(when_clauses_.size()),
+              text.empty() ? "when sample(" + sym::ToString(start) + ", " + sym::ToString(interval) + ")"
+                           : std::move(text)};
+  when_clauses_.push_back(std::move(w));
+}
+
 std::optional<sym::Expr> Component::ParameterExpr(std::string_view local) const {
   auto it = parameters_.find(local);
   if (it == parameters_.end()) return std::nullopt;

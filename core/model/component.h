@@ -127,6 +127,20 @@ struct ComponentEquation {
   EquationOrigin origin;
 };
 
+/// A discrete event: when `condition` becomes true (it was false just before the event), the
+/// discrete variables are assigned and states re-initialized, in order. A sampled clause fires at
+/// t = start + k*interval instead (start and interval parameter expressions, evaluated per run).
+/// Assigned values may read pre(v) and the current values of everything else.
+struct WhenClause {
+  sym::Expr condition;  // a Boolean expression (ignored when sampled)
+  bool sampled = false;
+  sym::Expr sample_start;
+  sym::Expr sample_interval;
+  std::vector<std::pair<sym::Expr, sym::Expr>> assignments;  // discrete variable := value
+  std::vector<std::pair<sym::Expr, sym::Expr>> reinits;      // state := value
+  EquationOrigin origin;
+};
+
 /// One connection set inside a component (a subsystem or the model root): port paths relative to
 /// that component, as written.
 struct ConnectionSpec {
@@ -152,6 +166,7 @@ class Component {
   const std::vector<PortSpec>& port_specs() const { return port_specs_; }
   const std::vector<ComponentEquation>& equations() const { return equations_; }
   const std::vector<ComponentEquation>& initial_equations() const { return initial_equations_; }
+  const std::vector<WhenClause>& when_clauses() const { return when_clauses_; }
   const std::vector<ConnectionSpec>& connections() const { return connections_; }
   const std::vector<std::unique_ptr<Component>>& children() const { return children_; }
 
@@ -189,6 +204,16 @@ class Component {
   void AddEquation(const sym::Equation& eq, std::string text = "");
   /// Adds an equation that holds only during initialization.
   void AddInitialEquation(const sym::Equation& eq, std::string text = "");
+  /// when condition then v1 := e1; ...; reinit(x, e); end when. Assigned variables must be declared
+  /// with VariableOptions::discrete; re-initialized ones must be states (appear under der()).
+  void AddWhen(const sym::Expr& condition, std::vector<std::pair<sym::Expr, sym::Expr>> assignments,
+               std::vector<std::pair<sym::Expr, sym::Expr>> reinits = {}, std::string text = "");
+  /// A clause that fires at start + k*interval (k = 0, 1, ...): discrete controllers, samplers.
+  void AddSampled(const sym::Expr& start, const sym::Expr& interval,
+                  std::vector<std::pair<sym::Expr, sym::Expr>> assignments, std::string text = "");
+  /// edge(b): b became true at this event. change(v): v differs from pre(v).
+  static sym::Expr Edge(const sym::Expr& b) { return sym::And(b, sym::Not(sym::pre(b))); }
+  static sym::Expr Change(const sym::Expr& v) { return sym::NotEqual(v, sym::pre(v)); }
 
   /// Structural values given by the netlist (read at construction).
   double GetNumber(const std::string& name, double default_value, const std::string& description);
@@ -216,6 +241,7 @@ class Component {
   std::map<std::string, Port, std::less<>> ports_;
   std::vector<ComponentEquation> equations_;
   std::vector<ComponentEquation> initial_equations_;
+  std::vector<WhenClause> when_clauses_;
   std::vector<ConnectionSpec> connections_;
   std::vector<std::unique_ptr<Component>> children_;
   std::map<std::string, bool> structural_used_;
