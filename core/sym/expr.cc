@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "core/base/error.h"
 
@@ -136,6 +137,8 @@ size_t Context::KeyHash::operator()(const Key& k) const {
 const Node* Context::Intern(Op op, int32_t index, double value, const Node* a0, const Node* a1,
                             const Node* a2) {
   if (value == 0.0) value = 0.0;  // -0.0 and 0.0 are one constant
+  // NaNs differ in sign and payload bits (0/0 gives -nan on x86, log(-1) may not); one NaN constant.
+  if (std::isnan(value)) value = std::numeric_limits<double>::quiet_NaN();
   Key key{op, index, value, {a0, a1, a2}};
   auto it = table_.find(key);
   if (it != table_.end()) return it->second;
@@ -356,8 +359,10 @@ Expr operator*(const Expr& a0, const Expr& b0) {
 }
 
 Expr operator/(const Expr& a, const Expr& b) {
-  if (a.IsConstant() && b.IsConstant() && b.ConstantValue() != 0.0)
-    return Expr(a.ConstantValue() / b.ConstantValue());
+  // Constants fold under IEEE rules, 1/0 to inf and 0/0 to NaN, as the tape would compute them.
+  // Not folding left a node with no context when both were bare (an abort on "1/0"), and let the
+  // 0/x rule below turn 0/0 into 0.
+  if (a.IsConstant() && b.IsConstant()) return Expr(a.ConstantValue() / b.ConstantValue());
   if (b.IsConstant(1.0)) return a;
   if (b.IsConstant(-1.0)) return -a;
   if (a.IsConstant(0.0)) return Expr(0.0);
