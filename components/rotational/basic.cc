@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "components/families.h"
+#include "components/rotational/parts.h"
 
 namespace netdae::components {
 
@@ -100,7 +101,8 @@ class Damper final : public CompliantBase {
 class SpringDamper final : public CompliantBase {
  public:
   static constexpr std::string_view kType = "rotational.SpringDamper";
-  static constexpr std::string_view kDoc = "Linear 1-D rotational spring and damper in parallel.";
+  static constexpr std::string_view kDoc =
+      "Linear 1-D rotational spring and damper in parallel (also MODELS.md's TorsionSpringDamper: k = c, b = d).";
   static constexpr std::string_view kEquations = "w_rel = der(phi_rel); tau = c*(phi_rel - phi_rel0) + d*w_rel";
   static constexpr std::string_view kSource = "Modelica.Mechanics.Rotational.Components.SpringDamper";
   explicit SpringDamper(ComponentContext& ctx) : CompliantBase(ctx) {
@@ -229,6 +231,9 @@ void RegisterRotational(model::Registry& r) {
   r.Add<Speed>();
   r.Add<Position>();
   r.Add<ConstantSpeed>();
+  RegisterRotationalGears(r);
+  RegisterRotationalLoads(r);
+  RegisterRotationalSensors(r);
 }
 
 }  // namespace netdae::components
