@@ -6,6 +6,9 @@
 namespace netdae::components {
 
 void RegisterRotational(model::Registry& registry);
+void RegisterTranslational(model::Registry& registry);
+void RegisterPowertrain(model::Registry& registry);
+void RegisterVehicle(model::Registry& registry);
 void RegisterSignal(model::Registry& registry);
 
 }  // namespace netdae::components

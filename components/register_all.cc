@@ -8,6 +8,9 @@ namespace netdae::components {
 
 void RegisterAll(model::Registry& registry) {
   RegisterRotational(registry);
+  RegisterTranslational(registry);
+  RegisterPowertrain(registry);
+  RegisterVehicle(registry);
   RegisterSignal(registry);
 }
 
