@@ -52,9 +52,11 @@ Error Error::WithLocation(const Location& outer) const {
   Location w = where_;
   if (w.file.empty()) w.file = outer.file;
   if (w.pointer.empty()) w.pointer = outer.pointer;
-  if (w.line == 0) {
+  if (w.line == 0 && w.column == 0) {
     w.line = outer.line;
     w.column = outer.column;
+  } else if (w.line == 0) {
+    w.line = outer.line;  // a column within an expression keeps its own column
   }
   if (w.component.empty()) w.component = outer.component;
   if (w.equation.empty()) w.equation = outer.equation;

@@ -26,6 +26,7 @@ class Compiler {
     m_.const_tape_ = Tape(tables_);
     m_.main_ = Tape(tables_);
     m_.output_tape_ = Tape(tables_);
+    m_.event_tape_ = Tape(tables_);
     m_.n_ = static_cast<int>(s_.unknowns.size());
     m_.n_states_ = s_.num_states;
     m_.n_params_ = static_cast<int>(flat_.parameters.size());
@@ -37,6 +38,15 @@ class Compiler {
     next_ = m_.yp_begin_ + m_.n_;
     const_.resize(next_, 0);
     for (int i = 0; i < m_.n_params_; ++i) const_[m_.params_begin_ + i] = 1;
+
+    // Discrete variables are inputs of the continuous system, changed only by when-clauses.
+    for (size_t i = 0; i < flat_.variables.size(); ++i) {
+      if (!flat_.variables[i].discrete) continue;
+      const int sl = NewSlot(false);
+      slot_[flat_.ctx->VariableExpr(static_cast<int>(i)).node()] = sl;
+      m_.discrete_.push_back({static_cast<int>(i), sl, flat_.variables[i].start});
+    }
+    first_computed_ = next_;
 
     std::unordered_map<const Node*, bool> assigned;
     for (const auto& st : s_.statements)
@@ -71,14 +81,14 @@ class Compiler {
     }
     for (int i = 0; i < m_.n_; ++i) NETDAE_CHECK(m_.residual_slot_[i] >= 0);
 
-    tape_ = &m_.output_tape_;
+    EmitWhenClauses();
+    UseTape(&m_.output_tape_, &post_slots_);
     EmitOutputs(outputs);
     for (const Node* p : pre_nodes_) {
-      auto it = slot_.find(p->args[0]);
-      int src = it != slot_.end() ? it->second : -1;
+      const int* found = FindSlot(p->args[0]);
+      int src = found ? *found : -1;
       if (src < 0) {
         // v was eliminated as an alias: read it through its resolved expression.
-        tape_ = &m_.output_tape_;
         src = Emit(structure::Resolve(s_.aliases, p->args[0]));
       }
       m_.pre_source_slots_.push_back(src);
@@ -92,6 +102,31 @@ class Compiler {
   }
 
  private:
+  // Slots of nodes computed by the main and constant tapes are valid everywhere; a side tape (the
+  // event tape, the post tape) keeps its own, so no tape reads a slot another side tape computes.
+  const int* FindSlot(const Node* n) const {
+    if (side_) {
+      auto it = side_->find(n);
+      if (it != side_->end()) return &it->second;
+    }
+    auto it = slot_.find(n);
+    return it == slot_.end() ? nullptr : &it->second;
+  }
+  int SlotOf(const Node* n) const {
+    const int* s = FindSlot(n);
+    NETDAE_CHECK(s != nullptr);
+    return *s;
+  }
+  void StoreSlot(const Node* n, int s) {
+    if (side_ && !const_[s] && !IsInput(s)) (*side_)[n] = s;
+    else slot_[n] = s;
+  }
+  bool IsInput(int s) const { return s < first_computed_; }
+  void UseTape(Tape* t, std::unordered_map<const Node*, int>* side) {
+    tape_ = t;
+    side_ = side;
+  }
+
   int NewSlot(bool constant) {
     const_.push_back(constant ? 1 : 0);
     return next_++;
@@ -108,7 +143,7 @@ class Compiler {
     std::vector<Frame> stack{{root.node(), false, false}};
     while (!stack.empty()) {
       Frame f = stack.back();
-      if (slot_.count(f.n)) {
+      if (FindSlot(f.n)) {
         stack.pop_back();
         continue;
       }
@@ -117,13 +152,13 @@ class Compiler {
         stack.back().expanded = true;
         const bool child_no_event = f.no_event || n->op == Op::kNoEvent || n->op == Op::kSmooth;
         for (int i = n->nargs - 1; i >= 0; --i)
-          if (!slot_.count(n->args[i])) stack.push_back({n->args[i], child_no_event, false});
+          if (!FindSlot(n->args[i])) stack.push_back({n->args[i], child_no_event, false});
         continue;
       }
       stack.pop_back();
-      slot_[n] = Lower(n, f.no_event);
+      StoreSlot(n, Lower(n, f.no_event));
     }
-    return slot_.at(root.node());
+    return SlotOf(root.node());
   }
 
   int ConstSlot(double v) {
@@ -151,12 +186,12 @@ class Compiler {
       }
       case Op::kNoEvent:
       case Op::kSmooth:
-        return slot_.at(n->args[0]);
+        return SlotOf(n->args[0]);
       default: break;
     }
-    const int a = n->nargs > 0 ? slot_.at(n->args[0]) : 0;
-    const int b = n->nargs > 1 ? slot_.at(n->args[1]) : 0;
-    const int c = n->op == Op::kIf ? slot_.at(n->args[2]) : n->index;
+    const int a = n->nargs > 0 ? SlotOf(n->args[0]) : 0;
+    const int b = n->nargs > 1 ? SlotOf(n->args[1]) : 0;
+    const int c = n->op == Op::kIf ? SlotOf(n->args[2]) : n->index;
     bool constant = const_[a] && (n->nargs < 2 || const_[b]) && (n->op != Op::kIf || const_[c]);
     if (sym::IsRelation(n->op) && !no_event && !constant &&
         (n->op == Op::kLt || n->op == Op::kLe || n->op == Op::kGt || n->op == Op::kGe)) {
@@ -197,8 +232,8 @@ class Compiler {
       OutputSpec o;
       o.name = flat_.variables[i].name;
       o.unit = flat_.variables[i].unit;
-      auto it = slot_.find(v);
-      o.slot = it != slot_.end() ? it->second : Emit(structure::Resolve(s_.aliases, v));
+      const int* found = FindSlot(v);
+      o.slot = found ? *found : Emit(structure::Resolve(s_.aliases, v));
       m_.outputs_.push_back(o);
     }
   }
@@ -210,8 +245,7 @@ class Compiler {
       const auto& fv = flat_.variables[i];
       if (!fv.fixed || !fv.has_start) continue;
       const Node* v = flat_.ctx->VariableExpr(static_cast<int>(i)).node();
-      auto it = slot_.find(v);
-      const sym::Expr value = it != slot_.end() ? sym::Expr(v) : structure::Resolve(s_.aliases, v);
+      const sym::Expr value = FindSlot(v) ? sym::Expr(v) : structure::Resolve(s_.aliases, v);
       InitEquation ie;
       ie.text = fv.name + " = " + sym::ToString(sym::Expr(fv.start)) + " (fixed start of " + fv.name + ")";
       ie.component = fv.component;
@@ -233,7 +267,7 @@ class Compiler {
     std::vector<const Node*> unknowns;
     sym::CollectUnknowns(residual, unknowns);
     for (const Node* u : unknowns) {
-      if (!slot_.count(u))
+      if (!FindSlot(u))
         throw Error("initial equation '" + ie.text + "' uses '" + sym::ToString(sym::Expr(u)) +
                         "', which the sorted model does not compute (only states, their derivatives and the model's "
                         "variables can appear)",
@@ -242,6 +276,45 @@ class Compiler {
     ie.slot = Emit(residual);
     ie.constant = const_[ie.slot] != 0;
     m_.init_equations_.push_back(ie);
+  }
+
+  // Conditions go in the main tape, so their relations have root functions IDA watches; the
+  // assigned values and re-initializations in the event tape, run only at events.
+  void EmitWhenClauses() {
+    std::unordered_map<const Node*, int> state_row;
+    for (int i = 0; i < m_.n_states_; ++i) state_row[s_.unknowns[i].node] = i;
+    for (const auto& w : flat_.when_clauses) {
+      CompiledWhen cw;
+      cw.text = (w.origin.component.empty() ? "" : "'" + w.origin.component + "' (" + w.origin.type + "): ") + w.origin.text;
+      cw.sampled = w.sampled;
+      UseTape(&m_.main_, nullptr);
+      if (w.sampled) {
+        cw.start_slot = Emit(w.sample_start);
+        cw.interval_slot = Emit(w.sample_interval);
+        if (!const_[cw.start_slot] || !const_[cw.interval_slot])
+          throw Error("sample(start, interval) must be parameter expressions", Location{.component = w.origin.component});
+      } else {
+        cw.condition_slot = Emit(w.condition);
+      }
+      UseTape(&m_.event_tape_, &event_slots_);
+      for (const auto& [var, value] : w.assignments) {
+        if (!var.Is(Op::kVar) || !flat_.variables[var.index()].discrete)
+          throw Error("when-clause assigns '" + sym::ToString(var) + "', which is not a discrete variable",
+                      Location{.component = w.origin.component});
+        cw.assign.push_back({SlotOf(var.node()), Emit(value)});
+      }
+      for (const auto& [var, value] : w.reinits) {
+        const sym::Expr target = var.Is(Op::kVar) ? structure::Resolve(s_.aliases, var.node()) : var;
+        auto it = target.IsBare() ? state_row.end() : state_row.find(target.node());
+        if (it == state_row.end())
+          throw Error("reinit(" + sym::ToString(var) + ", ...): '" + sym::ToString(var) +
+                          "' is not a state of the sorted model (only integrated variables can be re-initialized)",
+                      Location{.component = w.origin.component});
+        cw.reinit.push_back({it->second, Emit(value)});
+      }
+      m_.when_.push_back(std::move(cw));
+    }
+    UseTape(&m_.main_, nullptr);
   }
 
   void StartValues() {
@@ -400,6 +473,9 @@ class Compiler {
   const structure::Schedule& s_;
   const sym::Context* tables_;
   std::unordered_map<const Node*, int> slot_;
+  std::unordered_map<const Node*, int>* side_ = nullptr;
+  std::unordered_map<const Node*, int> event_slots_, post_slots_;
+  int first_computed_ = 0;
   std::vector<uint8_t> const_;  // per slot: constant during a run
   std::vector<const Node*> pre_nodes_;
   Tape* tape_ = nullptr;
@@ -432,6 +508,8 @@ Instance::Instance(std::shared_ptr<const CompiledModel> model, const std::vector
   std::copy(params.begin(), params.end(), work_.begin() + m.params_begin_);
   for (const auto& [slot, v] : m.constants_) work_[slot] = v;
   m.const_tape_.Run(work_.data());
+  for (const auto& d : m.discrete_) work_[d.slot] = d.start;
+  condition_pre_.assign(m.when_.size(), 0);
   tangents_.assign(static_cast<size_t>(m.work_size_) * m.n_colors_, 0.0);
 }
 
@@ -513,8 +591,10 @@ int Instance::UpdateModes(double t, const double* y, const double* yp, const int
   return changed;
 }
 
-void Instance::UpdatePre() {
+void Instance::UpdatePre(double t, const double* y, const double* yp) {
   const auto& m = *model_;
+  Load(t, y, yp);
+  m.main_.Run(work_.data());
   m.output_tape_.Run(work_.data());
   for (size_t i = 0; i < m.pre_slots_.size(); ++i) work_[m.pre_slots_[i]] = work_[m.pre_source_slots_[i]];
 }
@@ -553,6 +633,53 @@ double Instance::RowTangent(int row, int color) const {
   const int slot = row < m.n_ ? m.residual_slot_[row] : m.init_equations_[row - m.n_].slot;
   return init_tangents_[static_cast<size_t>(slot) * init_colors_ + color];
 }
+
+void Instance::ArmWhenClauses(double t, const double* y, const double* yp) {
+  Load(t, y, yp);
+  model_->main_.Run(work_.data());
+  const auto& w = model_->when_;
+  for (size_t i = 0; i < w.size(); ++i)
+    condition_pre_[i] = !w[i].sampled && work_[w[i].condition_slot] != 0.0;
+}
+
+int Instance::FireWhenClauses(double t, double* y, const double* yp, const std::vector<char>& due, bool* reinit) {
+  const CompiledModel& m = *model_;
+  Load(t, y, yp);
+  m.main_.Run(work_.data());
+  m.event_tape_.Run(work_.data());
+  // Every clause sees the values from before this step: compute all, then write.
+  std::vector<std::pair<int, double>> writes;
+  std::vector<std::pair<int, double>> states;
+  int fired = 0;
+  for (size_t i = 0; i < m.when_.size(); ++i) {
+    const CompiledWhen& w = m.when_[i];
+    bool fire = false;
+    if (w.sampled) {
+      fire = i < due.size() && due[i];
+    } else {
+      const bool c = work_[w.condition_slot] != 0.0;
+      fire = c && !condition_pre_[i];
+      condition_pre_[i] = c;
+    }
+    if (!fire) continue;
+    ++fired;
+    for (const auto& [slot, value] : w.assign) writes.emplace_back(slot, work_[value]);
+    for (const auto& [row, value] : w.reinit) states.emplace_back(row, work_[value]);
+  }
+  for (const auto& [slot, v] : writes) work_[slot] = v;
+  for (const auto& [row, v] : states) y[row] = v;
+  *reinit = !states.empty();
+  return fired;
+}
+
+std::vector<std::pair<double, double>> Instance::SampleTimes() const {
+  std::vector<std::pair<double, double>> out;
+  for (const auto& w : model_->when_)
+    out.emplace_back(w.sampled ? work_[w.start_slot] : 0.0, w.sampled ? work_[w.interval_slot] : 0.0);
+  return out;
+}
+
+double Instance::DiscreteValue(int k) const { return work_[model_->discrete_[k].slot]; }
 
 void Instance::SetInitial(bool initial) { work_[model_->initial_slot_] = initial ? 1.0 : 0.0; }
 

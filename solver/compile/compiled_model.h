@@ -41,6 +41,23 @@ struct InitEquation {
   bool constant = false;  // no unknown in it: only checked, never solved for
 };
 
+/// A compiled when-clause.
+struct CompiledWhen {
+  std::string text;
+  bool sampled = false;
+  int condition_slot = -1;                    // main tape
+  int start_slot = -1, interval_slot = -1;    // constant slots (sampled)
+  std::vector<std::pair<int, int>> assign;    // discrete slot <- value slot (event tape)
+  std::vector<std::pair<int, int>> reinit;    // state row <- value slot (event tape)
+};
+
+/// A discrete variable: its slot and start value.
+struct DiscreteVar {
+  int variable = -1;  // flat index
+  int slot = -1;
+  double start = 0.0;
+};
+
 /// Everything needed to evaluate a model, immutable and shareable between threads.
 class CompiledModel {
  public:
@@ -54,6 +71,8 @@ class CompiledModel {
   const sim::SparsityPattern& Pattern() const { return pattern_; }
   int NumColors() const { return n_colors_; }
   const std::vector<EventRelation>& relations() const { return relations_; }
+  const std::vector<CompiledWhen>& when_clauses() const { return when_; }
+  const std::vector<DiscreteVar>& discrete() const { return discrete_; }
   const std::vector<OutputSpec>& outputs() const { return outputs_; }
   /// Names of IDA's unknowns (y), e.g. "J1.phi", "der(J1.w)".
   const std::vector<std::string>& unknown_names() const { return unknown_names_; }
@@ -97,6 +116,9 @@ class CompiledModel {
   Tape const_tape_;  // parameter-only nodes, once per run
   Tape main_;        // assignments and residuals, every evaluation
   Tape output_tape_;  // outputs, pre() sources and initial equations, after the main tape
+  Tape event_tape_;   // when-clause values, at events only
+  std::vector<CompiledWhen> when_;
+  std::vector<DiscreteVar> discrete_;
   std::vector<std::pair<int, double>> constants_;  // slot, value
   std::vector<int> residual_slot_;                 // per row
   std::vector<int> row_equation_;
@@ -131,8 +153,18 @@ class Instance final : public sim::DaeSystem {
   /// `directions` (may be null) are IDA's root directions: a crossing in that direction decides
   /// a relation whose operands are exactly equal.
   int UpdateModes(double t, const double* y, const double* yp, const int* directions);
-  /// Copies every v into pre(v) (at the end of an event iteration).
-  void UpdatePre();
+  /// Copies every v into pre(v) (left limits, at the start of each event iteration).
+  void UpdatePre(double t, const double* y, const double* yp);
+  /// Remembers every when-condition's value without firing (after initialization).
+  void ArmWhenClauses(double t, const double* y, const double* yp);
+  /// One event-iteration step: fires the clauses whose condition became true and the sampled ones
+  /// marked in `due` (per when-clause, may be empty); writes re-initialized states into y. Returns
+  /// how many clauses fired; *reinit is set when a state was re-initialized.
+  int FireWhenClauses(double t, double* y, const double* yp, const std::vector<char>& due, bool* reinit);
+  /// (start, interval) of each sampled clause (0, 0 for the others), in this run's parameters.
+  std::vector<std::pair<double, double>> SampleTimes() const;
+  /// Current value of discrete variable k (as in model().discrete()).
+  double DiscreteValue(int k) const;
   /// Sets whether initial() is 1.
   void SetInitial(bool initial);
   /// Evaluates the outputs at (t, y, yp) into `out` (size outputs().size()).
@@ -153,6 +185,7 @@ class Instance final : public sim::DaeSystem {
   std::vector<double> tangents_;
   std::vector<double> init_tangents_;
   int init_colors_ = 0;
+  std::vector<char> condition_pre_;
 };
 
 }  // namespace netdae::compile

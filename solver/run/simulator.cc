@@ -121,12 +121,86 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
   }
   (void)tout1;
   sim::Integrator ida(inst, t0, y, yp, id, io);
-  inst.UpdatePre();
+  inst.UpdatePre(t0, y.data(), yp.data());
+  inst.ArmWhenClauses(t0, y.data(), yp.data());
   inst.SetInitial(false);
   const auto t_init = std::chrono::steady_clock::now();
   res.init_seconds = Seconds(t_begin, t_init);
 
+  // Sampled clauses: the next tick of each, hit exactly through IDA's stop time.
+  const std::vector<std::pair<double, double>> samples = inst.SampleTimes();
+  const auto& whens = model->when_clauses();
+  std::vector<long> tick(whens.size(), 0);
+  std::vector<double> next_sample(whens.size(), HUGE_VAL);
+  for (size_t i = 0; i < whens.size(); ++i) {
+    if (!whens[i].sampled) continue;
+    if (!(samples[i].second > 0)) return fail("sample interval of '" + whens[i].text + "' must be > 0", t0);
+    // First tick at or after t0.
+    tick[i] = samples[i].first >= t0 ? 0 : static_cast<long>(std::ceil((t0 - samples[i].first) / samples[i].second - 1e-9));
+    next_sample[i] = samples[i].first + static_cast<double>(tick[i]) * samples[i].second;
+  }
+  const double time_eps = 1e-12 * std::max(1.0, std::fabs(options.stop));
+  auto arm_stop = [&]() {
+    double t_next = options.stop;
+    for (double ts : next_sample) t_next = std::min(t_next, ts);
+    ida.SetStopTime(t_next);
+    return t_next;
+  };
+  // Event iteration at time t: modes, when-clauses and sampled ticks until nothing changes, then a
+  // consistent restart. Returns false (after fail) when it does not settle.
+  std::string event_error;
+  auto handle_event = [&](double t, const std::vector<int>* roots, const std::vector<char>& due) -> bool {
+    bool changed = false;
+    for (int iter = 0;; ++iter) {
+      inst.UpdatePre(t, y.data(), yp.data());
+      const int modes = inst.UpdateModes(t, y.data(), yp.data(), iter == 0 && roots ? roots->data() : nullptr);
+      bool reinit = false;
+      const int fired = inst.FireWhenClauses(t, y.data(), yp.data(), iter == 0 ? due : std::vector<char>{}, &reinit);
+      if (modes == 0 && fired == 0) break;
+      changed = true;
+      if (iter >= options.max_event_iterations) {
+        std::string which;
+        if (roots)
+          for (size_t r = 0; r < roots->size(); ++r)
+            if ((*roots)[r]) which += (which.empty() ? "'" : ", '") + model->relations()[r].text + "'";
+        event_error = "event iteration did not settle after " + std::to_string(iter) + " iterations" +
+                      (which.empty() ? "" : " (chattering crossing " + which + ")");
+        return false;
+      }
+      ida.Reinit(t, y, yp);
+      const double tnext = std::min(options.stop, t + 1e-6 * std::max(1.0, std::fabs(t)) + 1e-10);
+      const sim::CalcIcResult ic = ida.CalcIC(tnext > t ? tnext : t + 1e-10, y.data(), yp.data());
+      if (!ic.ok) {
+        event_error = "re-initialization after an event failed (" + ic.flag_name + ": " + ic.message + ")";
+        return false;
+      }
+    }
+    if (changed) {
+      ++res.events;
+      res.event_times.push_back(t);
+    }
+    return true;
+  };
+  auto due_at = [&](double t) {
+    std::vector<char> due(whens.size(), 0);
+    for (size_t i = 0; i < whens.size(); ++i) {
+      if (whens[i].sampled && std::fabs(next_sample[i] - t) <= time_eps * 10) {
+        due[i] = 1;
+        ++tick[i];
+        next_sample[i] = samples[i].first + static_cast<double>(tick[i]) * samples[i].second;
+      }
+    }
+    return due;
+  };
+
+  // Ticks due at the start time fire before the first output.
+  {
+    std::vector<char> due = due_at(t0);
+    if (std::any_of(due.begin(), due.end(), [](char c) { return c; }) && !handle_event(t0, nullptr, due))
+      return fail(event_error, t0);
+  }
   emit(t0);
+  double t_stop = arm_stop();
   size_t k = 1;
   while (k < times.size()) {
     const double tout = times[k];
@@ -137,29 +211,21 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
       return fail("integration failed (" + a.flag_name + ": " + a.message + ")", a.t);
     }
     if (a.status == sim::AdvanceStatus::kRootFound) {
-      ++res.events;
-      bool changed = false;
-      for (int iter = 0;; ++iter) {
-        const int c = inst.UpdateModes(a.t, y.data(), yp.data(), iter == 0 ? a.roots.data() : nullptr);
-        if (c == 0) break;
-        changed = true;
-        if (iter >= options.max_event_iterations) {
-          std::string which;
-          for (size_t r = 0; r < a.roots.size(); ++r)
-            if (a.roots[r]) which += (which.empty() ? "'" : ", '") + model->relations()[r].text + "'";
-          return fail("event iteration did not settle (chattering crossing " + which + ")", a.t);
-        }
-        ida.Reinit(a.t, y, yp);
-        const sim::CalcIcResult ic = ida.CalcIC(std::min(options.stop, a.t + 1e-6 * std::max(1.0, std::fabs(a.t)) + 1e-10), y.data(), yp.data());
-        if (!ic.ok) return fail("re-initialization after an event failed (" + ic.flag_name + ")", a.t);
-      }
-      if (changed) inst.UpdatePre();
-      if (a.t >= tout) {
-        emit(tout);
-        ++k;
-      }
+      if (!handle_event(a.t, &a.roots, {})) return fail(event_error, a.t);
+      t_stop = arm_stop();
       continue;
     }
+    if (a.status == sim::AdvanceStatus::kReachedStopTime && a.t < options.stop - time_eps) {
+      // A sample tick (possibly coinciding with an output time).
+      const bool at_output = std::fabs(a.t - tout) <= time_eps * 10;
+      if (at_output) emit(tout);  // the left limit at a tick that is also an output time
+      std::vector<char> due = due_at(a.t);
+      if (!handle_event(a.t, nullptr, due)) return fail(event_error, a.t);
+      if (at_output) ++k;
+      t_stop = arm_stop();
+      continue;
+    }
+    (void)t_stop;
     emit(a.t);
     ++k;
     if (a.status == sim::AdvanceStatus::kReachedStopTime) break;

@@ -69,6 +69,7 @@ struct RunResult {
   double t_end = 0.0;   // last time reached
   sim::IntegratorStats stats;
   long events = 0;
+  std::vector<double> event_times;  // times of the events that changed something
   std::vector<std::string> init_warnings;
   double init_seconds = 0.0;
   double integrate_seconds = 0.0;

@@ -61,13 +61,23 @@ class UnknownIndex {
   std::unordered_map<const Node*, int> index_;
 };
 
-std::vector<int> UnknownsOf(const sym::Equation& eq, UnknownIndex& idx) {
+// The continuous unknowns of an equation: discrete variables are known between events.
+std::vector<int> UnknownsOf(const sym::Equation& eq, UnknownIndex& idx, const flatten::FlatSystem& flat) {
   std::vector<const Node*> u;
   sym::CollectUnknowns(Expr(eq.lhs), u);
   sym::CollectUnknowns(Expr(eq.rhs), u);
   std::vector<int> out;
   out.reserve(u.size());
-  for (const Node* n : u) out.push_back(idx.Of(n));
+  for (const Node* n : u) {
+    const Node* base = n;
+    while (base->op == Op::kDer) base = base->args[0];
+    if (flat.variables[base->index].discrete) {
+      if (n != base)
+        throw Error("der(" + flat.variables[base->index].name + "): a discrete variable has no derivative");
+      continue;
+    }
+    out.push_back(idx.Of(n));
+  }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
@@ -109,7 +119,7 @@ class Sorter {
     // Structural problem over the remaining equations.
     std::vector<std::vector<int>> rows;
     rows.reserve(s_.equations.size());
-    for (const auto& e : s_.equations) rows.push_back(UnknownsOf(e.eq, idx_));
+    for (const auto& e : s_.equations) rows.push_back(UnknownsOf(e.eq, idx_, flat_));
     const int n_vars = static_cast<int>(idx_.nodes().size());
     BipartiteGraph graph(n_vars, rows);
 
@@ -142,7 +152,7 @@ class Sorter {
     std::vector<std::vector<int>> final_rows;
     final_rows.reserve(s_.equations.size());
     for (const auto& e : s_.equations) {
-      std::vector<int> r = UnknownsOf(e.eq, idx_);
+      std::vector<int> r = UnknownsOf(e.eq, idx_, flat_);
       r.erase(std::remove_if(r.begin(), r.end(), [&](int v) { return IsState(v); }), r.end());
       final_rows.push_back(std::move(r));
     }

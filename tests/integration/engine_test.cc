@@ -140,3 +140,92 @@ TEST(Engine, CartesianPendulumIndexThreeIsReducedAndKeepsItsLength) {
 
 }  // namespace
 }  // namespace netdae::testing
+
+namespace netdae::testing {
+namespace {
+
+// A ball dropped from h0 bounces with restitution e: when h <= 0, reinit(v, -e*pre(v)).
+class BouncingBall final : public model::Component {
+ public:
+  explicit BouncingBall(model::ComponentContext& ctx) : Component(ctx) {
+    const sym::Expr g = DeclareParameter("g", 9.81, "m/s^2", "gravity");
+    const sym::Expr e = DeclareParameter("e", 0.8, "1", "coefficient of restitution");
+    const sym::Expr h = DeclareVariable("h", "m", "height", {.start = 1.0, .fixed = true, .output = true});
+    const sym::Expr v = DeclareVariable("v", "m/s", "velocity", {.start = 0.0, .fixed = true, .output = true});
+    AddEquation(sym::der(h) == v);
+    AddEquation(sym::der(v) == -g);
+    AddWhen(h <= 0.0, {}, {{v, -e * sym::pre(v)}});
+  }
+};
+
+TEST(Engine, BouncingBallHitsTheGroundAtTheAnalyticTimes) {
+  Pipeline p;
+  model::ComponentContext cc(*p.ctx, "ball", "BouncingBall");
+  p.root.AdoptChild(std::make_unique<BouncingBall>(cc));
+  p.Build({"ball.h", "ball.v"});
+  run::RunOptions o;
+  o.stop = 3.0;
+  o.interval = 0.01;
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  run::MemorySink sink;
+  const run::RunResult r = p.Run(o, sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  // First impact at sqrt(2 h0 / g); each later flight lasts 2 e^k sqrt(2 h0 / g).
+  const double g = 9.81, e = 0.8, t1 = std::sqrt(2.0 / g);
+  std::vector<double> expected{t1};
+  for (int k = 1; k < 5; ++k) expected.push_back(expected.back() + 2 * std::pow(e, k) * t1);
+  // Each impact is followed at once by a second event: the relation h <= 0 turns false as the ball
+  // leaves the ground. Keep the first of each cluster.
+  std::vector<double> impacts;
+  for (double t : r.event_times) {
+    if (impacts.empty() || t - impacts.back() > 1e-6) impacts.push_back(t);
+  }
+  ASSERT_GE(impacts.size(), 5u);
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(impacts[k], expected[k], 1e-6) << "bounce " << k + 1;
+  // The height never goes (noticeably) below the ground.
+  for (double h : sink.Column("ball.h")) EXPECT_GT(h, -1e-6);
+}
+
+// A zero-order hold sampling sin(time) every 0.1 s: y holds the last sample.
+class Holder final : public model::Component {
+ public:
+  explicit Holder(model::ComponentContext& ctx) : Component(ctx) {
+    const sym::Expr y = DeclareVariable("y", "1", "held value", {.start = -1.0, .output = true, .discrete = true});
+    const sym::Expr x = DeclareVariable("x", "1", "integral of y", {.start = 0.0, .fixed = true, .output = true});
+    AddEquation(sym::der(x) == y);
+    AddSampled(0.0, 0.1, {{y, sym::sin(time())}});
+  }
+};
+
+TEST(Engine, SampledClauseHoldsItsValueBetweenTicks) {
+  Pipeline p;
+  model::ComponentContext cc(*p.ctx, "zoh", "Holder");
+  p.root.AdoptChild(std::make_unique<Holder>(cc));
+  p.Build({"zoh.y", "zoh.x"});
+  run::RunOptions o;
+  o.stop = 1.0;
+  o.interval = 0.05;
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  run::MemorySink sink;
+  const run::RunResult r = p.Run(o, sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto y = sink.Column("zoh.y");
+  const auto x = sink.Column("zoh.x");
+  const auto& t = sink.times();
+  double integral = 0.0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    // Between ticks (t = 0.05, 0.15, ...) y is sin of the last tick.
+    const double last_tick = std::floor(t[i] / 0.1 + 1e-9) * 0.1;
+    if (std::fabs(t[i] - std::round(t[i] / 0.1) * 0.1) > 1e-9) {
+      EXPECT_NEAR(y[i], std::sin(last_tick), 1e-12) << t[i];
+    }
+  }
+  // x integrates the staircase exactly: sum of 0.1 * sin(0.1 k) for k = 0..9 at t = 1.
+  for (int k = 0; k < 10; ++k) integral += 0.1 * std::sin(0.1 * k);
+  EXPECT_NEAR(x.back(), integral, 1e-8);
+}
+
+}  // namespace
+}  // namespace netdae::testing
