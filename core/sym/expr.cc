@@ -367,6 +367,8 @@ Expr operator/(const Expr& a, const Expr& b) {
   if (b.IsConstant(-1.0)) return -a;
   if (a.IsConstant(0.0)) return Expr(0.0);
   if (a.Same(b)) return Expr(1.0);
+  // a / (1 / c) = a * c: keeps solved forms like x = y*J instead of y/(1/J).
+  if (b.Is(Op::kDiv) && b.arg(0).IsConstant(1.0)) return a * b.arg(1);
   if (a.Is(Op::kNeg) && b.Is(Op::kNeg)) return a.arg(0) / b.arg(0);
   if (b.Is(Op::kNeg)) return -(a / b.arg(0));
   if (a.Is(Op::kNeg)) return -(a.arg(0) / b);

@@ -58,9 +58,9 @@ TEST_F(SymSolve, AffineWithParameters) {
 
 TEST_F(SymSolve, DivisionByAParameter) {
   SolveResult r = SolveAndCheck(x / J == y, x);
-  // The coefficient is 1/J; the builders do not rewrite y/(1/J) into y*J.
+  // The coefficient is 1/J; the division builder rewrites y/(1/J) into y*J.
   EXPECT_EQ(r.coefficient.node(), (1 / J).node());
-  EXPECT_EQ(ToString(r.value), "y/(1/J)");
+  EXPECT_EQ(ToString(r.value), "y*J");
 }
 
 TEST_F(SymSolve, Negation) {
