@@ -1,5 +1,5 @@
-// core/flatten/parameters.cc: dependency-ordered evaluation of parameter bindings (an iterative
-// depth-first topological order, so long chains never overflow the stack) and range checks.
+// core/flatten/parameters.cc: dependency-ordered evaluation of parameter bindings (iterative
+// depth-first, so long chains never overflow the stack) and range checks.
 #include "core/flatten/parameters.h"
 
 #include <charconv>
@@ -51,9 +51,10 @@ void CollectParameters(const sym::Expr& binding, std::vector<int>& out, std::vec
 std::string DescribeParameter(const FlatSystem& flat, int index) {
   const FlatParameter& p = flat.parameters[index];
   if (p.component.empty()) return "parameter '" + p.name + "'";
-  const std::string local = p.name.size() > p.component.size() && p.name.compare(0, p.component.size(), p.component) == 0
-                                ? p.name.substr(p.component.size() + 1)
-                                : p.name;
+  const std::string local =
+      p.name.size() > p.component.size() && p.name.compare(0, p.component.size(), p.component) == 0
+          ? p.name.substr(p.component.size() + 1)
+          : p.name;
   // The flat system keeps a component's type only in its equations' origins (error path only).
   std::string type;
   for (const FlatEquation& e : flat.equations) {

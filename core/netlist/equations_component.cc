@@ -1,6 +1,5 @@
-// core/netlist/equations_component.cc: declarations and equation parsing for "Equations"
-// components. Names are checked here, where the netlist locations are known, so that a mistake is
-// reported at the key that holds it rather than by the flattener or the sorter.
+// core/netlist/equations_component.cc: declarations and equation parsing for "Equations" components,
+// checked here where the netlist locations are known rather than by the flattener or the sorter.
 #include "core/netlist/equations_component.h"
 
 #include <map>
@@ -10,7 +9,7 @@ namespace netdae::netlist {
 namespace {
 
 const std::vector<std::string>& DomainNames() {
-  static const std::vector<std::string> kNames = {"rotational", "translational",  "hydraulic",     "input",
+  static const std::vector<std::string> kNames = {"rotational", "translational", "hydraulic",     "input",
                                                   "output",     "boolean_input", "boolean_output"};
   return kNames;
 }
@@ -35,8 +34,8 @@ EquationsComponent::EquationsComponent(model::ComponentContext& ctx, const Equat
     if (!domain) {
       std::string names;
       for (const auto& n : DomainNames()) names += (names.empty() ? "" : ", ") + n;
-      throw Error("unknown domain '" + p.domain + "' for port '" + p.name + "'" + model::DidYouMean(p.domain, DomainNames()) +
-                      "; the domains are " + names,
+      throw Error("unknown domain '" + p.domain + "' for port '" + p.name + "'" +
+                      model::DidYouMean(p.domain, DomainNames()) + "; the domains are " + names,
                   p.where);
     }
     claim(p.name, "a port", p.where);

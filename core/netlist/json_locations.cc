@@ -1,6 +1,5 @@
-// core/netlist/json_locations.cc: a single-pass, explicit-stack scanner over JSON text that records
-// the start of every value by JSON Pointer. It runs only on text nlohmann-json has accepted, so it
-// checks no grammar, but it never reads out of bounds whatever the text.
+// core/netlist/json_locations.cc: a single-pass, explicit-stack scanner that records where every
+// value of a JSON text starts, by JSON Pointer.
 #include "core/netlist/json_locations.h"
 
 #include <cstdint>
@@ -10,6 +9,8 @@ namespace netdae::netlist {
 
 namespace {
 
+// Runs only on text nlohmann-json has accepted, so it checks no grammar; but it never reads out of
+// bounds whatever the text, and an explicit stack keeps deep nesting off the call stack.
 class Scanner {
  public:
   Scanner(std::string_view text, const std::string& file) : text_(text), file_(file) {}
@@ -45,8 +46,8 @@ class Scanner {
         if (!fresh) {
           const JsonPosition first = it->second;
           Location where{file_, pointer, key_at.line, key_at.column};
-          throw Error("duplicate key '" + key + "' (first given at line " + std::to_string(first.line) +
-                          ", column " + std::to_string(first.column) + "): names in an object must be unique",
+          throw Error("duplicate key '" + key + "' (first given at line " + std::to_string(first.line) + ", column " +
+                          std::to_string(first.column) + "): names in an object must be unique",
                       where);
         }
         Value(std::move(pointer));
@@ -136,9 +137,12 @@ class Scanner {
     for (int i = 0; i < 4 && pos_ < text_.size(); ++i) {
       const char h = text_[pos_];
       v <<= 4;
-      if (h >= '0' && h <= '9') v |= static_cast<uint32_t>(h - '0');
-      else if (h >= 'a' && h <= 'f') v |= static_cast<uint32_t>(h - 'a' + 10);
-      else if (h >= 'A' && h <= 'F') v |= static_cast<uint32_t>(h - 'A' + 10);
+      if (h >= '0' && h <= '9')
+        v |= static_cast<uint32_t>(h - '0');
+      else if (h >= 'a' && h <= 'f')
+        v |= static_cast<uint32_t>(h - 'a' + 10);
+      else if (h >= 'A' && h <= 'F')
+        v |= static_cast<uint32_t>(h - 'A' + 10);
       Advance();
     }
     return v;
@@ -166,15 +170,24 @@ class Scanner {
       const char e = text_[pos_];
       Advance();
       switch (e) {
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
         case 'u': {
           uint32_t cp = Hex4();
-          if (cp >= 0xD800 && cp < 0xDC00 && pos_ + 1 < text_.size() && text_[pos_] == '\\' &&
-              text_[pos_ + 1] == 'u') {
+          if (cp >= 0xD800 && cp < 0xDC00 && pos_ + 1 < text_.size() && text_[pos_] == '\\' && text_[pos_ + 1] == 'u') {
             Advance();
             Advance();
             const uint32_t lo = Hex4();
@@ -183,7 +196,9 @@ class Scanner {
           AppendUtf8(out, cp);
           break;
         }
-        default: out += e; break;  // \" \\ \/
+        default:
+          out += e;
+          break;  // \" \\ \/
       }
     }
     return out;
@@ -237,9 +252,12 @@ std::string EscapePointerToken(std::string_view token) {
   std::string out;
   out.reserve(token.size());
   for (char c : token) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }

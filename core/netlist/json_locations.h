@@ -35,6 +35,7 @@ class JsonLocations {
   JsonPosition Find(const std::string& pointer) const;
   /// A Location with this file, `pointer`, and the line and column of its value (when known).
   Location At(const std::string& pointer) const;
+  /// The file named in every Location made here.
   const std::string& file() const { return file_; }
 
  private:

@@ -1,7 +1,5 @@
-// core/netlist/loader.cc: builds a model from netlist structs: reads includes (relative to each
-// including file, cycles refused), binds model and subsystem parameters, instantiates library,
-// subsystem and Equations components, checks connections where their JSON locations are known,
-// flattens, then applies start values, initial equations, the experiment and the outputs.
+// core/netlist/loader.cc: netlist structs -> component tree -> FlatSystem, with includes, parameter
+// scopes, --set, start values, initial equations, the experiment, outputs and warnings.
 #include "core/netlist/loader.h"
 
 #include <charconv>
@@ -167,8 +165,8 @@ class Loader {
       files_.push_back(ReadNetlist(ReadTextFile(shown, "included file", inc.where), shown));
       const Netlist& lib = files_.back();
       for (const auto& [key, where] : lib.keys) {
-        static const std::set<std::string> kLibraryKeys = {"$schema", "netdae", "name", "description", "include",
-                                                           "subsystems"};
+        static const std::set<std::string> kLibraryKeys = {"$schema",     "netdae",  "name",
+                                                           "description", "include", "subsystems"};
         if (!kLibraryKeys.count(key)) {
           throw Error("an included file holds only subsystems (and includes): " + Quote(key) +
                           " is not allowed here (it is included from " + file.file + ")",
@@ -188,8 +186,9 @@ class Loader {
         throw Error("'Equations' is the custom component type and cannot name a subsystem", s.where);
       const auto [it, fresh] = subsystems_.emplace(s.name, SubsystemEntry{&s, &file});
       if (!fresh) {
-        throw Error("subsystem " + Quote(s.name) + " is defined twice (first at " + it->second.def->where.Format() + ")",
-                    s.where);
+        throw Error(
+            "subsystem " + Quote(s.name) + " is defined twice (first at " + it->second.def->where.Format() + ")",
+            s.where);
       }
     }
   }
@@ -199,8 +198,8 @@ class Loader {
   // does when it appends "/params/x" to its own location).
   Error Relocate(const Error& e, const Location& component) const {
     Location w = e.where();
-    const bool stale = w.line == 0 || (w.pointer != component.pointer && w.line == component.line &&
-                                       w.column == component.column);
+    const bool stale =
+        w.line == 0 || (w.pointer != component.pointer && w.line == component.line && w.column == component.column);
     // A top-level instance is already named by the pointer; keep the instance only where it adds
     // something (inside a subsystem, where one definition serves several instances).
     if (!w.pointer.empty() && w.component.find('.') == std::string::npos) w.component.clear();
@@ -417,9 +416,9 @@ class Loader {
       if (!known) {
         std::vector<std::string> names;
         for (const ParameterDef& d : def.parameters) names.push_back(d.name);
-        throw Error("subsystem " + Quote(def.name) + " has no parameter " + Quote(p.name) +
-                        model::DidYouMean(p.name, names),
-                    p.value.where);
+        throw Error(
+            "subsystem " + Quote(def.name) + " has no parameter " + Quote(p.name) + model::DidYouMean(p.name, names),
+            p.value.where);
       }
       given[p.name] = &p;
     }
@@ -475,8 +474,8 @@ class Loader {
     if (const model::Port* p = cur->FindPort(rest)) return p;
     std::vector<std::string> names;
     for (const auto& ps : cur->port_specs()) names.push_back(ps.name);
-    throw Error("connection to " + Quote(path) + ": " + Quote(cur->instance()) + " (" + cur->type() +
-                    ") has no port " + Quote(rest) + model::DidYouMean(rest, names),
+    throw Error("connection to " + Quote(path) + ": " + Quote(cur->instance()) + " (" + cur->type() + ") has no port " +
+                    Quote(rest) + model::DidYouMean(rest, names),
                 where);
   }
 
@@ -496,8 +495,8 @@ class Loader {
       }
       const model::Domain da = ports.empty() ? p->domain : ports[0]->domain, db = p->domain;
       if ((model::IsPhysical(da) || model::IsPhysical(db)) && da != db) {
-        throw Error("cannot connect " + Quote(c.ports[0]) + " (" + DomainName(da) + ") to " + Quote(c.ports[k]) +
-                        " (" + DomainName(db) + "): ports of different domains",
+        throw Error("cannot connect " + Quote(c.ports[0]) + " (" + DomainName(da) + ") to " + Quote(c.ports[k]) + " (" +
+                        DomainName(db) + "): ports of different domains",
                     c.port_where[k]);
       }
       ports.push_back(p);
@@ -561,8 +560,8 @@ class Loader {
             }
           }
         } else {
-          throw Error("initial value of " + Quote(d.lhs) + " must be a number, a number with a unit or an expression, got " +
-                          v.KindName(),
+          throw Error("initial value of " + Quote(d.lhs) +
+                          " must be a number, a number with a unit or an expression, got " + v.KindName(),
                       v.where);
         }
         eq = lhs == rhs;
@@ -576,8 +575,9 @@ class Loader {
     if (const double* d = v.number()) return *d;
     const std::string* s = v.string();
     if (!time || !s) {
-      throw Error("\"" + key + "\" must be a number" + std::string(time ? " (seconds) or a time with a unit (\"10 min\")" : "") +
-                      ", got " + v.KindName(),
+      throw Error("\"" + key + "\" must be a number" +
+                      std::string(time ? " (seconds) or a time with a unit (\"10 min\")" : "") + ", got " +
+                      v.KindName(),
                   v.where);
     }
     return ParseStartValue(v, units_, "s", "\"" + key + "\"");
@@ -607,8 +607,7 @@ class Loader {
       if (d.interval) throw Error("give either \"interval\" or \"times\", not both", d.times->where);
       const auto* xs = std::get_if<std::vector<double>>(&d.times->data);
       if (!xs) {
-        throw Error("\"times\" must be a list of output times in seconds, got " + d.times->KindName(),
-                    d.times->where);
+        throw Error("\"times\" must be a list of output times in seconds, got " + d.times->KindName(), d.times->where);
       }
       if (xs->empty()) throw Error("\"times\" must list at least one output time", d.times->where);
       const Netlist& main = files_.front();

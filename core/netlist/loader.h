@@ -49,9 +49,9 @@ struct LoadedModel {
   flatten::FlatSystem flat;                // parameters bound (SI), start values and initial equations applied
   std::vector<double> parameter_values;    // flatten::EvaluateParameters(flat), already range-checked
   Experiment experiment;
-  std::vector<std::string> outputs;        // validated variable paths; empty: the default set
-  bool has_outputs = false;                // "outputs" was given (possibly empty)
-  std::vector<std::string> warnings;       // located, e.g. "m.json:4:12: /parameters/x: parameter 'x' is set but never used"
+  std::vector<std::string> outputs;   // validated variable paths; empty: the default set
+  bool has_outputs = false;           // "outputs" was given (possibly empty)
+  std::vector<std::string> warnings;  // located, e.g. "m.json:4:12: /parameters/x: parameter 'x' is set but never used"
 };
 
 /// Loads the netlist at `path` (includes resolved relative to each including file). Throws

@@ -1,6 +1,5 @@
-// core/netlist/netlist.cc: the JSON side of netlist format 1 (the only place besides
-// json_locations.cc that knows the text is JSON): parse with nlohmann-json, check the shape and the
-// JSON types of every value, and copy it into the plain structs of netlist.h with locations.
+// core/netlist/netlist.cc: the JSON side of netlist format 1: nlohmann-json parsing, checks of the
+// shape and JSON types of every value, and the copy into netlist.h's structs with locations.
 #include "core/netlist/netlist.h"
 
 #include <algorithm>
@@ -19,20 +18,26 @@ using Json = nlohmann::ordered_json;
 
 std::string KindOf(const Json& j) {
   switch (j.type()) {
-    case Json::value_t::object: return "an object";
-    case Json::value_t::array: return "a list";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::boolean: return "true/false";
-    case Json::value_t::null: return "null";
-    default: return "a number";
+    case Json::value_t::object:
+      return "an object";
+    case Json::value_t::array:
+      return "a list";
+    case Json::value_t::string:
+      return "a string";
+    case Json::value_t::boolean:
+      return "true/false";
+    case Json::value_t::null:
+      return "null";
+    default:
+      return "a number";
   }
 }
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
-const std::vector<std::string> kTopKeys = {"$schema",    "netdae",  "name",    "description", "include",
-                                           "parameters", "components", "connections", "subsystems",
-                                           "initial",    "experiment", "outputs"};
+const std::vector<std::string> kTopKeys = {"$schema",    "netdae",     "name",       "description",
+                                           "include",    "parameters", "components", "connections",
+                                           "subsystems", "initial",    "experiment", "outputs"};
 const std::vector<std::string> kComponentKeys = {"type", "description", "params", "start"};
 const std::vector<std::string> kEquationsKeys = {"parameters", "ports", "variables", "equations"};
 const std::vector<std::string> kSubsystemKeys = {"description", "parameters", "components", "connections", "ports"};
@@ -157,16 +162,22 @@ class Reader {
     Value v;
     v.where = At(ptr);
     switch (j.type()) {
-      case Json::value_t::boolean: v.data = j.get<bool>(); return v;
+      case Json::value_t::boolean:
+        v.data = j.get<bool>();
+        return v;
       case Json::value_t::string:
         v.data = j.get<std::string>();
         v.plain_string = loc_->Find(ptr).plain_string;
         return v;
       case Json::value_t::number_integer:
       case Json::value_t::number_unsigned:
-      case Json::value_t::number_float: v.data = j.get<double>(); return v;
-      case Json::value_t::array: break;
-      default: Fail(ptr, "expected " + what + ", got " + KindOf(j));
+      case Json::value_t::number_float:
+        v.data = j.get<double>();
+        return v;
+      case Json::value_t::array:
+        break;
+      default:
+        Fail(ptr, "expected " + what + ", got " + KindOf(j));
     }
     if (j.empty() || !j[0].is_array()) {
       std::vector<double> xs;
@@ -195,8 +206,7 @@ class Reader {
   }
 
   void ReadVersion(const Json& root) const {
-    if (!root.contains("netdae"))
-      Fail("", "missing the format version: a netlist starts with {\"netdae\": 1, ...}");
+    if (!root.contains("netdae")) Fail("", "missing the format version: a netlist starts with {\"netdae\": 1, ...}");
     const Json& v = root["netdae"];
     if (!v.is_number()) Fail("/netdae", "the format version must be the number 1, got " + KindOf(v));
     const double d = v.get<double>();
@@ -208,7 +218,8 @@ class Reader {
   }
 
   void ReadIncludes(const Json& j, std::vector<IncludeDef>& out) const {
-    if (!j.is_array()) Fail("/include", "expected a list of file paths (\"include\": [\"lib.json\"]), got " + KindOf(j));
+    if (!j.is_array())
+      Fail("/include", "expected a list of file paths (\"include\": [\"lib.json\"]), got " + KindOf(j));
     for (size_t i = 0; i < j.size(); ++i) {
       const std::string ptr = "/include/" + std::to_string(i);
       out.push_back({String(j[i], ptr, "a file path"), At(ptr)});
@@ -306,8 +317,8 @@ class Reader {
       if (!eqs.is_array()) Fail(ep, "expected a list of equation strings (\"lhs = rhs\"), got " + KindOf(eqs));
       for (size_t i = 0; i < eqs.size(); ++i) {
         const std::string p = ep + "/" + std::to_string(i);
-        def.equations.push_back({String(eqs[i], p, "an equation string (\"lhs = rhs\")"), At(p),
-                                 loc_->Find(p).plain_string});
+        def.equations.push_back(
+            {String(eqs[i], p, "an equation string (\"lhs = rhs\")"), At(p), loc_->Find(p).plain_string});
       }
     }
   }
@@ -333,8 +344,8 @@ class Reader {
         if (custom_key && custom) continue;
         const std::string kp = p + "/" + EscapePointerToken(key);
         if (custom_key)
-          Fail(kp, "key " + Quote(key) + " belongs to components of type \"Equations\" (this one is " +
-                       Quote(d.type) + ")");
+          Fail(kp, "key " + Quote(key) + " belongs to components of type \"Equations\" (this one is " + Quote(d.type) +
+                       ")");
         std::vector<std::string> allowed = kComponentKeys;
         if (custom) allowed.insert(allowed.end(), kEquationsKeys.begin(), kEquationsKeys.end());
         Fail(kp, "unknown key " + Quote(key) + " in component " + Quote(d.name) + model::DidYouMean(key, allowed));
@@ -351,8 +362,7 @@ class Reader {
   }
 
   void ReadConnections(const Json& j, const std::string& ptr, std::vector<ConnectionDef>& out) const {
-    if (!j.is_array())
-      Fail(ptr, "expected a list of connection sets (each a list of port paths), got " + KindOf(j));
+    if (!j.is_array()) Fail(ptr, "expected a list of connection sets (each a list of port paths), got " + KindOf(j));
     for (size_t i = 0; i < j.size(); ++i) {
       const std::string p = ptr + "/" + std::to_string(i);
       const Json& set = j[i];
@@ -411,8 +421,8 @@ class Reader {
       return;
     }
     if (!j.is_array())
-      Fail("/initial", "expected an object (\"J1.w\": \"100 rpm\") or a list of equations (\"der(J1.w) = 0\"), got " +
-                           KindOf(j));
+      Fail("/initial",
+           "expected an object (\"J1.w\": \"100 rpm\") or a list of equations (\"der(J1.w) = 0\"), got " + KindOf(j));
     for (size_t i = 0; i < j.size(); ++i) {
       const std::string p = "/initial/" + std::to_string(i);
       InitialDef d;
@@ -449,11 +459,16 @@ class Reader {
 
 std::string Value::KindName() const {
   switch (data.index()) {
-    case 0: return "a number";
-    case 1: return "true/false";
-    case 2: return "a string";
-    case 3: return "a list of numbers";
-    default: return "a table";
+    case 0:
+      return "a number";
+    case 1:
+      return "true/false";
+    case 2:
+      return "a string";
+    case 3:
+      return "a list of numbers";
+    default:
+      return "a table";
   }
 }
 

@@ -23,7 +23,9 @@ struct Value {
   Location where;
   bool plain_string = false;  // a string written without escapes (columns inside it are exact)
 
+  /// The number, or null if the value is not one.
   const double* number() const { return std::get_if<double>(&data); }
+  /// The string, or null if the value is not one.
   const std::string* string() const { return std::get_if<std::string>(&data); }
   /// "a number", "a string", "true/false", "a list of numbers", "a table".
   std::string KindName() const;
@@ -86,8 +88,8 @@ struct ComponentDef {
   std::vector<ParameterDef> params;
   std::vector<StartDef> starts;
   std::optional<EquationsDef> custom;  // set exactly when type is "Equations"
-  Location where;       // the component's object
-  Location type_where;  // its "type" value
+  Location where;                      // the component's object
+  Location type_where;                 // its "type" value
 };
 
 /// One connection set: two or more port paths.
@@ -118,9 +120,9 @@ struct SubsystemDef {
 /// An "initial" entry: `"lhs": value` (object form) or an equation string (list form).
 struct InitialDef {
   bool is_equation = false;
-  std::string lhs;          // object form
+  std::string lhs;             // object form
   std::optional<Value> value;  // object form
-  EquationText equation;    // list form
+  EquationText equation;       // list form
   Location where;
 };
 

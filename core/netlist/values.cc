@@ -111,12 +111,19 @@ void CheckConstantInTime(const sym::Expr& e, const std::string& text, const Valu
     stack.pop_back();
     const char* why = nullptr;
     switch (n->op) {
-      case sym::Op::kTime: why = "time"; break;
-      case sym::Op::kInitial: why = "initial()"; break;
+      case sym::Op::kTime:
+        why = "time";
+        break;
+      case sym::Op::kInitial:
+        why = "initial()";
+        break;
       case sym::Op::kVar:
       case sym::Op::kDer:
-      case sym::Op::kPre: why = "variables"; break;
-      default: break;
+      case sym::Op::kPre:
+        why = "variables";
+        break;
+      default:
+        break;
     }
     if (why) {
       throw Error("in expression '" + text + "': a parameter is constant during a run and cannot depend on " + why,
@@ -140,7 +147,8 @@ Inferred Infer(const sym::Expr& e, const Scope& scope, int depth) {
       if (entry && !entry->unit.empty()) return {Inferred::kUnit, entry->unit};
       return {};
     }
-    case sym::Op::kNeg: return Infer(e.arg(0), scope, depth + 1);
+    case sym::Op::kNeg:
+      return Infer(e.arg(0), scope, depth + 1);
     case sym::Op::kMul:
     case sym::Op::kDiv:
     case sym::Op::kAdd:
@@ -149,11 +157,13 @@ Inferred Infer(const sym::Expr& e, const Scope& scope, int depth) {
       if (a.kind == Inferred::kUnknown || b.kind == Inferred::kUnknown) return {};
       if (a.kind == Inferred::kScalar && b.kind == Inferred::kScalar) return a;
       if (e.op() == sym::Op::kDiv) return b.kind == Inferred::kScalar ? a : Inferred{};
-      if (e.op() == sym::Op::kMul) return a.kind == Inferred::kScalar ? b : (b.kind == Inferred::kScalar ? a : Inferred{});
+      if (e.op() == sym::Op::kMul)
+        return a.kind == Inferred::kScalar ? b : (b.kind == Inferred::kScalar ? a : Inferred{});
       // A sum: a number added to a dimensioned parameter is taken to be in the same unit.
       return a.kind == Inferred::kUnit ? a : b;
     }
-    default: return {};
+    default:
+      return {};
   }
 }
 
@@ -174,9 +184,10 @@ Scalar ParseScalar(const Value& v, sym::Context& ctx, const units::UnitSystem& u
   if (const double* d = v.number()) return {sym::Expr(*d), ""};
   const std::string* s = v.string();
   if (!s) {
-    throw Error(what + " must be a number, a number with a unit (\"3.24 lbf*in*s^2\") or an expression (\"2*J_fw\"), got " +
-                    v.KindName(),
-                v.where);
+    throw Error(
+        what + " must be a number, a number with a unit (\"3.24 lbf*in*s^2\") or an expression (\"2*J_fw\"), got " +
+            v.KindName(),
+        v.where);
   }
   const std::string& text = *s;
   std::string unit_text;

@@ -1,6 +1,5 @@
-// core/netlist/values.h: what a netlist value means as a parameter or a start value (a number in SI,
-// a number with a unit converted to SI and checked against the expected unit, or an expression in
-// parameters), and the scopes of parameter names that expressions read.
+// core/netlist/values.h: netlist values as parameters and start values (SI numbers, unit strings,
+// expressions in parameters) and the scopes of parameter names that expressions read.
 #pragma once
 
 #include <map>

@@ -1,8 +1,9 @@
 // tests/unit/netlist/json_locations_test.cc: the JSON Pointer -> line:column scanner, byte offsets of
 // parse errors, pointer escaping, and what the reader keeps of a file.
+#include "core/netlist/json_locations.h"
+
 #include <gtest/gtest.h>
 
-#include "core/netlist/json_locations.h"
 #include "core/netlist/netlist.h"
 
 namespace netdae::netlist {

@@ -79,7 +79,8 @@ TEST(NetlistLoader, FlywheelConvertsUnitsAndAppliesStarts) {
   ASSERT_EQ(m.warnings.size(), 3u) << all;
   EXPECT_EQ(m.warnings[0], "unconnected physical port 'fw.flange_a' (zero tau assumed)");
   EXPECT_EQ(m.warnings[1], "unconnected physical port 'load.flange_b' (zero tau assumed)");
-  EXPECT_EQ(m.warnings[2], Fixture("good/flywheel.json") + ":9:11: /parameters/w0: parameter 'w0' is set but never used");
+  EXPECT_EQ(m.warnings[2],
+            Fixture("good/flywheel.json") + ":9:11: /parameters/w0: parameter 'w0' is set but never used");
 }
 
 TEST(NetlistLoader, SubsystemReusedThreeTimesAndNested) {

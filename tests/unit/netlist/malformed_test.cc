@@ -23,13 +23,19 @@ struct Case {
 std::string Base(const std::string& parameters, const std::string& components, const std::string& rest = "") {
   return "{\n"
          "  \"netdae\": 1,\n"
-         "  \"parameters\": {" + parameters + "},\n"
+         "  \"parameters\": {" +
+         parameters +
+         "},\n"
          "  \"components\": {\n"
          "    \"J1\": {\"type\": \"rotational.Inertia\"},\n"
          "    \"J2\": {\"type\": \"rotational.Inertia\"},\n"
-         "    \"s\": {\"type\": \"rotational.Spring\"}" + (components.empty() ? "" : ",\n    " + components) + "\n"
+         "    \"s\": {\"type\": \"rotational.Spring\"}" +
+         (components.empty() ? "" : ",\n    " + components) +
+         "\n"
          "  },\n"
-         "  \"connections\": [[\"J1.flange_b\", \"s.flange_a\"], [\"s.flange_b\", \"J2.flange_a\"]]" + rest + "\n"
+         "  \"connections\": [[\"J1.flange_b\", \"s.flange_a\"], [\"s.flange_b\", \"J2.flange_a\"]]" +
+         rest +
+         "\n"
          "}\n";
 }
 
@@ -63,7 +69,8 @@ const std::vector<Case>& Cases() {
        "unique"},
       {"NotAnObject", "[1, 2]", "model.json:1:1: a netlist is a JSON object ({\"netdae\": 1, ...}), got a list"},
       {"TooDeep", "{\"netdae\": 1, \"x\": " + std::string(70, '[') + std::string(70, ']') + "}",
-       "model.json:1:83: /x/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/"
+       "model.json:1:83: "
+       "/x/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/"
        "0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0: JSON nested too deeply (more than 64 levels)"},
 
       // ---- version and top-level keys ---------------------------------------------------------
@@ -169,11 +176,9 @@ const std::vector<Case>& Cases() {
       {"UnknownPort", Sub(Base("", ""), "\"s.flange_b\"", "\"s.flange_c\""),
        "model.json:9:51: /connections/1/0: connection to 's.flange_c': 's' (rotational.Spring) has no port "
        "'flange_c' (did you mean 'flange_a'?)"},
-      {"UnknownComponentInConnection",
-       Sub(Base("", ""), "\"s.flange_b\"", "\"t.flange_b\""),
+      {"UnknownComponentInConnection", Sub(Base("", ""), "\"s.flange_b\"", "\"t.flange_b\""),
        "model.json:9:51: /connections/1/0: connection to 't.flange_b': no component 't' (did you mean 's'?)"},
-      {"CrossDomainConnection",
-       Sub(Base("", "\"c\": {\"type\": \"signal.Constant\"}"), "\"s.flange_a\"", "\"c.y\""),
+      {"CrossDomainConnection", Sub(Base("", "\"c\": {\"type\": \"signal.Constant\"}"), "\"s.flange_a\"", "\"c.y\""),
        "model.json:10:35: /connections/0/1: cannot connect 'J1.flange_b' (rotational) to 'c.y' (output): ports of "
        "different domains"},
       {"OnePortConnection",
@@ -196,7 +201,8 @@ const std::vector<Case>& Cases() {
       {"ComponentWithoutPort",
        "{\"netdae\": 1,\n \"components\": {\"J\": {\"type\": \"rotational.Inertia\"}},\n \"connections\": "
        "[[\"J.flange_a\", \"J\"]]}",
-       "model.json:3:33: /connections/0/1: connection to 'J': a port path is 'component.port' ('J' is a component with ports 'flange_a', 'flange_b')"},
+       "model.json:3:33: /connections/0/1: connection to 'J': a port path is 'component.port' ('J' is a component with "
+       "ports 'flange_a', 'flange_b')"},
       {"UnconnectedInput",
        "{\"netdae\": 1,\n \"components\": {\n  \"J\": {\"type\": \"rotational.Inertia\"},\n  \"t\": {\"type\": "
        "\"rotational.Torque\"}},\n \"connections\": [[\"t.flange\", \"J.flange_a\"]]}",
@@ -233,8 +239,8 @@ const std::vector<Case>& Cases() {
            "unit 'kg*m^2' (m2.kg.s-2 vs m2.kg)",
        Fixture("good/m.json")},
       {"CyclicInclude", "",
-       Fixture("bad/cycle_b.json") + ":3:15: /include/0: cyclic include: " + Fixture("bad/cycle_a.json") + " -> " + Fixture("bad/cycle_b.json") + " -> " +
-           Fixture("bad/cycle_a.json"),
+       Fixture("bad/cycle_b.json") + ":3:15: /include/0: cyclic include: " + Fixture("bad/cycle_a.json") + " -> " +
+           Fixture("bad/cycle_b.json") + " -> " + Fixture("bad/cycle_a.json"),
        Fixture("bad/includes_cycle.json")},
       {"MissingInclude", "",
        Fixture("bad/includes_missing.json") + ":3:37: /include/1: cannot read included file '" +
@@ -243,7 +249,8 @@ const std::vector<Case>& Cases() {
       {"IncludedFileWithComponents", "",
        Fixture("bad/library_with_components.json") +
            ":4:17: /components: an included file holds only subsystems (and includes): 'components' is not allowed "
-           "here (it is included from " + Fixture("bad/includes_model.json") + ")",
+           "here (it is included from " +
+           Fixture("bad/includes_model.json") + ")",
        Fixture("bad/includes_model.json")},
       {"SubsystemDefinedTwice", "",
        Fixture("lib/stages.json") + ":7:14: /subsystems/Stage: subsystem 'Stage' is defined twice (first at " +
@@ -296,8 +303,9 @@ const std::vector<Case>& Cases() {
        "'rotational'?); the domains are rotational, translational, hydraulic, input, output, boolean_input, "
        "boolean_output"},
       {"EquationsUnknownName",
-       Base("", "\"d\": {\"type\": \"Equations\", \"ports\": {\"f\": \"rotational\"}, \"equations\": [\"f.tau = "
-                "f.phy\"]}"),
+       Base("",
+            "\"d\": {\"type\": \"Equations\", \"ports\": {\"f\": \"rotational\"}, \"equations\": [\"f.tau = "
+            "f.phy\"]}"),
        "model.json:8:85: /components/d/equations/0: in equation 'f.tau = f.phy': unknown name 'f.phy' (did you mean "
        "'f.phi'?)"},
       {"EquationsDoesNotParse",
@@ -305,30 +313,38 @@ const std::vector<Case>& Cases() {
        "model.json:8:82: /components/d/equations/0: in equation 'der(x) = (1 + x': expected ')' but found end of "
        "equation"},
       {"EquationsNameTwice",
-       Base("", "\"d\": {\"type\": \"Equations\", \"ports\": {\"u\": \"input\"}, \"variables\": [\"u\"], "
-                "\"equations\": [\"u = 1\"]}"),
+       Base("",
+            "\"d\": {\"type\": \"Equations\", \"ports\": {\"u\": \"input\"}, \"variables\": [\"u\"], "
+            "\"equations\": [\"u = 1\"]}"),
        "model.json:8:71: /components/d/variables/0: name 'u' is declared twice in this component (as a port and as "
        "a variable)"},
       {"EquationsWithoutEquations", Base("", "\"d\": {\"type\": \"Equations\", \"variables\": [\"x\"]}"),
        "model.json:8:10: /components/d: an Equations component needs at least one equation in "
        "\"equations\""},
       {"EquationsBadVariableUnit",
-       Base("", "\"d\": {\"type\": \"Equations\", \"variables\": {\"x\": {\"unit\": \"furlongs/fortnite\"}}, "
-                "\"equations\": [\"x = 1\"]}"),
+       Base("",
+            "\"d\": {\"type\": \"Equations\", \"variables\": {\"x\": {\"unit\": \"furlongs/fortnite\"}}, "
+            "\"equations\": [\"x = 1\"]}"),
        "model.json:8:60: /components/d/variables/x/unit: unit of variable 'x': unknown unit 'furlongs/fortnite'"},
 
       // ---- --set ------------------------------------------------------------------------------
-      {"SetUnknownPath", Base("", ""), "--set J3.J=2: no parameter 'J3.J' (did you mean 'J1.J'?)", "",
-       {{"J3.J", "2"}}},
-      {"SetUnknownParameterOfAComponent", Base("", ""),
-       "--set J1.JJ=2: component 'J1' (rotational.Inertia) has no parameter 'JJ' (did you mean 'J'?)", "",
+      {"SetUnknownPath", Base("", ""), "--set J3.J=2: no parameter 'J3.J' (did you mean 'J1.J'?)", "", {{"J3.J", "2"}}},
+      {"SetUnknownParameterOfAComponent",
+       Base("", ""),
+       "--set J1.JJ=2: component 'J1' (rotational.Inertia) has no parameter 'JJ' (did you mean 'J'?)",
+       "",
        {{"J1.JJ", "2"}}},
-      {"SetWithWrongUnit", Base("", ""),
+      {"SetWithWrongUnit",
+       Base("", ""),
        "--set J1.J=2 m: parameter 'J' of 'J1' (rotational.Inertia): unit 'm' does not match the expected unit "
        "'kg*m^2' (m vs m2.kg)",
-       "", {{"J1.J", "2 m"}}},
-      {"SetOutOfRange", Base("", ""),
-       "--set J1.J=-0.5: parameter 'J' of 'J1' (rotational.Inertia) must be > 0, got -0.5", "", {{"J1.J", "-0.5"}}},
+       "",
+       {{"J1.J", "2 m"}}},
+      {"SetOutOfRange",
+       Base("", ""),
+       "--set J1.J=-0.5: parameter 'J' of 'J1' (rotational.Inertia) must be > 0, got -0.5",
+       "",
+       {{"J1.J", "-0.5"}}},
   };
   return cases;
 }

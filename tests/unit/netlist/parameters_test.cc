@@ -1,8 +1,8 @@
 // tests/unit/netlist/parameters_test.cc: flatten::EvaluateParameters (dependency order, cycles,
 // non-finite values) and CheckParameterRanges on hand-built flat systems.
-#include <gtest/gtest.h>
-
 #include "core/flatten/parameters.h"
+
+#include <gtest/gtest.h>
 
 namespace netdae::flatten {
 namespace {
@@ -24,9 +24,9 @@ struct Params {
 
 TEST(NetlistParameters, EvaluatesInDependencyOrder) {
   Params s(4);
-  s.Bind(0, s.P(1) * 2.0);         // p0 = 2*p1
-  s.Bind(1, s.P(3) + s.P(2));      // p1 = p3 + p2
-  s.Bind(2, sym::Expr(1.5));       // constant
+  s.Bind(0, s.P(1) * 2.0);             // p0 = 2*p1
+  s.Bind(1, s.P(3) + s.P(2));          // p1 = p3 + p2
+  s.Bind(2, sym::Expr(1.5));           // constant
   s.Bind(3, sym::sqrt(s.P(2) * 6.0));  // p3 = sqrt(9) = 3
   const std::vector<double> v = EvaluateParameters(s.flat);
   EXPECT_DOUBLE_EQ(v[2], 1.5);
@@ -84,8 +84,9 @@ TEST(NetlistParameters, RangesNameTheParameterAndValue) {
     CheckParameterRanges(s.flat, {0.5, -1.0});
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(),
-                 "m.json:5:30: /components/J1/params/J: parameter 'J' of 'J1' (rotational.Inertia) must be > 0, got -1");
+    EXPECT_STREQ(
+        e.what(),
+        "m.json:5:30: /components/J1/params/J: parameter 'J' of 'J1' (rotational.Inertia) must be > 0, got -1");
   }
   try {
     CheckParameterRanges(s.flat, {1.5, 1.0});
