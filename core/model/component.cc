@@ -132,14 +132,36 @@ const Port& Component::DeclarePort(const std::string& name, Domain domain, const
   return ports_.emplace(name, port).first->second;
 }
 
+namespace {
+// The printed equation with this instance's prefix removed, so it reads as the component wrote it:
+// "J1.J*J1.a = ..." becomes "J*a = ...". Only whole names are touched.
+std::string LocalText(const std::string& printed, const std::string& instance) {
+  if (instance.empty()) return printed;
+  const std::string prefix = instance + ".";
+  std::string out;
+  out.reserve(printed.size());
+  for (size_t i = 0; i < printed.size();) {
+    const bool boundary = i == 0 || !(std::isalnum(static_cast<unsigned char>(printed[i - 1])) ||
+                                      printed[i - 1] == '_' || printed[i - 1] == '.');
+    if (boundary && printed.compare(i, prefix.size(), prefix) == 0) {
+      i += prefix.size();
+      continue;
+    }
+    out += printed[i++];
+  }
+  return out;
+}
+}  // namespace
+
 void Component::AddEquation(const sym::Equation& eq, std::string text) {
-  EquationOrigin o{instance_, type_, static_cast<int>(equations_.size()), text.empty() ? sym::ToString(eq) : text};
+  EquationOrigin o{instance_, type_, static_cast<int>(equations_.size()),
+                   text.empty() ? LocalText(sym::ToString(eq), instance_) : text};
   equations_.push_back({eq, std::move(o)});
 }
 
 void Component::AddInitialEquation(const sym::Equation& eq, std::string text) {
   EquationOrigin o{instance_, type_, static_cast<int>(initial_equations_.size()),
-                   text.empty() ? sym::ToString(eq) : text};
+                   text.empty() ? LocalText(sym::ToString(eq), instance_) : text};
   initial_equations_.push_back({eq, std::move(o)});
 }
 

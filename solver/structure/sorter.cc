@@ -124,7 +124,7 @@ class Sorter {
     BipartiteGraph graph(n_vars, rows);
 
     const PantelidesResult reduced = Pantelides(graph, idx_.derivative());
-    if (!reduced.ok()) Fail(graph, reduced.singular_equations, reduced.singular_variables);
+    if (!reduced.ok()) Diagnose(graph, reduced);
     for (int v = n_vars; v < reduced.graph.NumVariables(); ++v) idx_.AddDerivative(reduced.derivative_of[v]);
     NETDAE_CHECK(static_cast<int>(idx_.nodes().size()) == reduced.graph.NumVariables());
     for (int e = reduced.num_original_equations; e < reduced.graph.NumEquations(); ++e) {
@@ -168,8 +168,8 @@ class Sorter {
     for (uint8_t u : unknown) n_unknown += u;
     if (!m.CoversEquations() || m.size != n_unknown) {
       const DmDecomposition dm = DulmageMendelsohn(final_, unknown);
-      Fail(final_, dm.over_equations.empty() ? dm.under_equations : dm.over_equations,
-           dm.over_equations.empty() ? dm.under_variables : dm.over_variables);
+      if (!dm.over_equations.empty()) Fail(final_, dm.over_equations, dm.over_variables, true);
+      Fail(final_, dm.under_equations, dm.under_variables, false);
     }
 
     // States, in the order their variables were first met.
@@ -191,11 +191,34 @@ class Sorter {
  private:
   bool IsState(int v) const { return v < static_cast<int>(is_state_.size()) && is_state_[v]; }
 
-  [[noreturn]] void Fail(const BipartiteGraph& g, const std::vector<int>& eqs, const std::vector<int>& vars) {
+  // A structurally singular system: the Dulmage-Mendelsohn parts of the system in which each
+  // derivative chain counts as one unknown; the over-determined part is reported first, since
+  // removing a conflict is what the user must do before anything else.
+  [[noreturn]] void Diagnose(const BipartiteGraph& g, const PantelidesResult& reduced) {
+    std::vector<std::vector<int>> rows;
+    for (int e = 0; e < g.NumEquations(); ++e) {
+      std::vector<int> r;
+      for (int v : g.VarsOf(e)) r.push_back(BaseIndex(v));
+      std::sort(r.begin(), r.end());
+      r.erase(std::unique(r.begin(), r.end()), r.end());
+      rows.push_back(std::move(r));
+    }
+    BipartiteGraph collapsed(g.NumVariables(), rows);
+    std::vector<uint8_t> unknown(g.NumVariables(), 0);
+    for (int v = 0; v < g.NumVariables(); ++v) unknown[v] = BaseIndex(v) == v ? 1 : 0;
+    const DmDecomposition dm = DulmageMendelsohn(collapsed, unknown);
+    if (!dm.over_equations.empty()) Fail(g, dm.over_equations, dm.over_variables, true);
+    if (!dm.under_variables.empty()) Fail(g, dm.under_equations, dm.under_variables, false);
+    Fail(g, reduced.singular_equations, reduced.singular_variables, reduced.singular_equations.size() > reduced.singular_variables.size());
+  }
+
+  int BaseIndex(int v) const { return idx_.Find(BaseOf(idx_.nodes()[v])); }
+
+  [[noreturn]] void Fail(const BipartiteGraph& g, const std::vector<int>& eqs, const std::vector<int>& vars,
+                         bool over) {
     (void)g;
     std::vector<const Node*> var_nodes;
     for (int v : vars) var_nodes.push_back(idx_.nodes()[v]);
-    const bool over = eqs.size() > vars.size() || vars.empty();
     std::ostringstream msg;
     // Components whose equations conflict, and whose variables are involved.
     std::vector<std::string> eq_components;
@@ -208,17 +231,26 @@ class Sorter {
     if (over) {
       // "The motion of X is prescribed by both A and B": a kinematic over-determination where the
       // conflicting equations come from components other than the body whose motion they fix.
+      // The body is the owner of a position variable in the conflict (or aliased to one) that is
+      // not itself one of the conflicting components.
+      std::unordered_map<const Node*, std::vector<const Node*>> members;
+      for (const auto& [v, a] : s_.aliases.aliases)
+        if (a.root) members[a.root].push_back(v);
       std::string body;
       for (const Node* n : var_nodes) {
-        const Node* base = BaseOf(n);
-        const auto& fv = flat_.variables[base->index];
-        if ((fv.unit == "rad" || fv.unit == "m") && fv.name.rfind(fv.component + ".", 0) == 0) {
-          const std::string local = fv.name.substr(fv.component.size() + 1);
+        std::vector<const Node*> cls{BaseOf(n)};
+        for (const Node* m : members[BaseOf(n)]) cls.push_back(m);
+        for (const Node* m : cls) {
+          const auto& fv = flat_.variables[m->index];
+          if (fv.unit != "rad" && fv.unit != "m") continue;
+          if (std::find(eq_components.begin(), eq_components.end(), fv.component) != eq_components.end()) continue;
+          const std::string local = fv.name.substr(fv.component.empty() ? 0 : fv.component.size() + 1);
           if (local.find('.') == std::string::npos) {
             body = fv.component;
             break;
           }
         }
+        if (!body.empty()) break;
       }
       std::vector<std::string> sources;
       for (const auto& c : eq_components)
