@@ -292,7 +292,10 @@ class Loader {
       Scalar s = ParseScalar(p.value, *ctx_, units_, scope, "", what);
       Location where = p.value.where;
       if (auto it = sets.find(p.name); it != sets.end()) {
-        s = ParseScalar(it->second->value, *ctx_, units_, scope, s.unit, what);
+        Scalar set = ParseScalar(it->second->value, *ctx_, units_, scope, s.unit, what);
+        // A bare number is SI of the same dimension: the written unit still describes it.
+        if (set.unit.empty()) set.unit = s.unit;
+        s = set;
         where = it->second->value.where;
       }
       scope.SetUnit(p.name, s.unit);
@@ -364,8 +367,8 @@ class Loader {
         overrides_.parameters[comp.instance() + "." + p.name] = {s.value, p.value.where};
         continue;
       }
-      // A structural value the constructor asked for. (Component::UnusedStructural() would say the
-      // same from the other side, but it only knows the names that were asked for.)
+      // A structural value the constructor asked for. (Component::UnusedStructural() cannot tell:
+      // it records only the names that were read, so it never lists one that was not.)
       bool asked = false;
       for (const auto& ss : comp.structural_specs()) asked = asked || ss.name == p.name;
       if (asked) continue;
@@ -429,7 +432,9 @@ class Loader {
       Scalar s = ParseScalar(d.value, *ctx_, units_, own, "", what);
       Location where = d.value.where;
       if (auto it = given.find(d.name); it != given.end()) {
-        s = ParseScalar(it->second->value, *ctx_, units_, scope, s.unit, what);
+        Scalar set = ParseScalar(it->second->value, *ctx_, units_, scope, s.unit, what);
+        if (set.unit.empty()) set.unit = s.unit;  // a bare number is SI of the default's dimension
+        s = set;
         where = it->second->value.where;
       }
       own.SetUnit(d.name, s.unit);

@@ -134,7 +134,7 @@ TEST(NetlistLoader, EquationsComponentAndInitialEquations) {
   }
   EXPECT_EQ(drag_equations, 3);
   ASSERT_EQ(m.flat.initial_equations.size(), 1u);
-  EXPECT_EQ(m.flat.initial_equations[0].origin.text, "der(J1.w) = 0");
+  EXPECT_EQ(m.flat.initial_equations[0].origin.text, "J1.phi = 0");
   EXPECT_EQ(m.experiment.times, (std::vector<double>{0, 0.1, 1, 10}));
   EXPECT_TRUE(m.experiment.has_times);
   EXPECT_FALSE(m.has_outputs);

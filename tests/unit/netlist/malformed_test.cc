@@ -238,6 +238,12 @@ const std::vector<Case>& Cases() {
            ":3:58: /components/leg/params/J: parameter 'J' of 'leg' (Stage): unit 'N*m' does not match the expected "
            "unit 'kg*m^2' (m2.kg.s-2 vs m2.kg)",
        Fixture("good/m.json")},
+      {"SubsystemParameterExpressionWithWrongUnit",
+       "{\"netdae\": 1,\n \"include\": [\"../lib/stages.json\"],\n \"parameters\": {\"c0\": \"3 bar\"},\n "
+       "\"components\": {\"leg\": {\"type\": \"Stage\", \"params\": {\"J\": 2, \"c\": \"c0\"}}}}",
+       Fixture("good/m.json") + ":4:66: /components/leg/params/c: parameter 'c' of 'leg' (Stage): in expression 'c0': "
+       "unit 'bar' does not match the expected unit 'N*m/rad' (m-1.kg.s-2 vs m2.kg.s-2.rad-1)",
+       Fixture("good/m.json")},
       {"CyclicInclude", "",
        Fixture("bad/cycle_b.json") + ":3:15: /include/0: cyclic include: " + Fixture("bad/cycle_a.json") + " -> " +
            Fixture("bad/cycle_b.json") + " -> " + Fixture("bad/cycle_a.json"),
