@@ -215,8 +215,8 @@ Component* Component::FindChild(std::string_view local) const {
 
 std::vector<std::string> Component::UnusedStructural() const {
   std::vector<std::string> out;
-  for (const auto& [name, used] : structural_used_)
-    if (!used) out.push_back(name);
+  for (const auto& [name, v] : context_.structural())
+    if (!structural_used_.count(name)) out.push_back(name);
   return out;
 }
 
