@@ -8,9 +8,11 @@ namespace netdae::components {
 
 void RegisterAll(model::Registry& registry) {
   RegisterRotational(registry);
+  RegisterRotationalFriction(registry);
   RegisterTranslational(registry);
   RegisterPowertrain(registry);
   RegisterVehicle(registry);
+  RegisterHydraulic(registry);
   RegisterSignal(registry);
 }
 

@@ -50,6 +50,7 @@ struct FlatSystem {
   std::vector<FlatEquation> equations;
   std::vector<FlatEquation> initial_equations;
   std::vector<model::WhenClause> when_clauses;
+  std::vector<model::DiscreteEquation> discrete_equations;
   std::vector<std::string> warnings;
   int num_components = 0;
 

@@ -152,6 +152,7 @@ class Flattener {
     for (const auto& e : c.equations()) flat_.equations.push_back({e.eq, e.origin, false});
     for (const auto& e : c.initial_equations()) flat_.initial_equations.push_back({e.eq, e.origin, false});
     for (const auto& w : c.when_clauses()) flat_.when_clauses.push_back(w);
+    for (const auto& d : c.discrete_equations()) flat_.discrete_equations.push_back(d);
     for (const auto& cs : c.connections()) {
       std::vector<PortRef> refs;
       for (const auto& path : cs.ports) refs.push_back({ResolvePort(c, path, cs.where), path, &c, cs.where});

@@ -176,6 +176,15 @@ void Component::AddWhen(const sym::Expr& condition, std::vector<std::pair<sym::E
   when_clauses_.push_back(std::move(w));
 }
 
+void Component::AddDiscreteEquation(const sym::Expr& v, const sym::Expr& value, std::string text) {
+  DiscreteEquation d;
+  d.variable = v;
+  d.value = value;
+  d.origin = {instance_, type_, static_cast<int>(discrete_equations_.size()),
+              text.empty() ? LocalText(sym::ToString(v) + " := " + sym::ToString(value), instance_) : std::move(text)};
+  discrete_equations_.push_back(std::move(d));
+}
+
 void Component::AddSampled(const sym::Expr& start, const sym::Expr& interval,
                            std::vector<std::pair<sym::Expr, sym::Expr>> assignments, std::string text) {
   WhenClause w;

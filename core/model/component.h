@@ -141,6 +141,15 @@ struct WhenClause {
   EquationOrigin origin;
 };
 
+/// A discrete equation v := value, re-evaluated at every event iteration (and at initialization),
+/// held between events: Modelica's equations for Boolean and Integer variables, e.g. the
+/// stick/slip mode of a friction element. `value` may read pre() and continuous values.
+struct DiscreteEquation {
+  sym::Expr variable;
+  sym::Expr value;
+  EquationOrigin origin;
+};
+
 /// One connection set inside a component (a subsystem or the model root): port paths relative to
 /// that component, as written.
 struct ConnectionSpec {
@@ -167,6 +176,7 @@ class Component {
   const std::vector<ComponentEquation>& equations() const { return equations_; }
   const std::vector<ComponentEquation>& initial_equations() const { return initial_equations_; }
   const std::vector<WhenClause>& when_clauses() const { return when_clauses_; }
+  const std::vector<DiscreteEquation>& discrete_equations() const { return discrete_equations_; }
   const std::vector<ConnectionSpec>& connections() const { return connections_; }
   const std::vector<std::unique_ptr<Component>>& children() const { return children_; }
 
@@ -211,6 +221,8 @@ class Component {
   /// A clause that fires at start + k*interval (k = 0, 1, ...): discrete controllers, samplers.
   void AddSampled(const sym::Expr& start, const sym::Expr& interval,
                   std::vector<std::pair<sym::Expr, sym::Expr>> assignments, std::string text = "");
+  /// v := value at every event iteration (v declared with VariableOptions::discrete).
+  void AddDiscreteEquation(const sym::Expr& v, const sym::Expr& value, std::string text = "");
   /// edge(b): b became true at this event. change(v): v differs from pre(v).
   static sym::Expr Edge(const sym::Expr& b) { return sym::And(b, sym::Not(sym::pre(b))); }
   static sym::Expr Change(const sym::Expr& v) { return sym::NotEqual(v, sym::pre(v)); }
@@ -242,6 +254,7 @@ class Component {
   std::vector<ComponentEquation> equations_;
   std::vector<ComponentEquation> initial_equations_;
   std::vector<WhenClause> when_clauses_;
+  std::vector<DiscreteEquation> discrete_equations_;
   std::vector<ConnectionSpec> connections_;
   std::vector<std::unique_ptr<Component>> children_;
   std::map<std::string, bool> structural_used_;

@@ -92,6 +92,9 @@ class Compiler {
         src = Emit(structure::Resolve(s_.aliases, p->args[0]));
       }
       m_.pre_source_slots_.push_back(src);
+      const Node* v = p->args[0];
+      const auto& fv = flat_.variables[v->index];
+      m_.pre_start_.push_back(fv.has_start ? fv.start : 0.0);
     }
     // Outputs, pre() sources and initial equations share one tape run after the main tape, so a
     // node computed for one is valid for all.
@@ -243,7 +246,8 @@ class Compiler {
   void EmitInitEquations() {
     for (size_t i = 0; i < flat_.variables.size(); ++i) {
       const auto& fv = flat_.variables[i];
-      if (!fv.fixed || !fv.has_start) continue;
+      // A discrete variable's fixed start is its pre() value at initialization, not an equation.
+      if (!fv.fixed || !fv.has_start || fv.discrete) continue;
       const Node* v = flat_.ctx->VariableExpr(static_cast<int>(i)).node();
       const sym::Expr value = FindSlot(v) ? sym::Expr(v) : structure::Resolve(s_.aliases, v);
       InitEquation ie;
@@ -281,6 +285,8 @@ class Compiler {
   // Conditions go in the main tape, so their relations have root functions IDA watches; the
   // assigned values and re-initializations in the event tape, run only at events.
   void EmitWhenClauses() {
+    // Event expressions were written before alias elimination: read them through the aliases.
+    auto A = [&](const sym::Expr& e) { return sym::Substitute(e, s_.aliases.substitution); };
     std::unordered_map<const Node*, int> state_row;
     for (int i = 0; i < m_.n_states_; ++i) state_row[s_.unknowns[i].node] = i;
     for (const auto& w : flat_.when_clauses) {
@@ -294,14 +300,14 @@ class Compiler {
         if (!const_[cw.start_slot] || !const_[cw.interval_slot])
           throw Error("sample(start, interval) must be parameter expressions", Location{.component = w.origin.component});
       } else {
-        cw.condition_slot = Emit(w.condition);
+        cw.condition_slot = Emit(A(w.condition));
       }
       UseTape(&m_.event_tape_, &event_slots_);
       for (const auto& [var, value] : w.assignments) {
         if (!var.Is(Op::kVar) || !flat_.variables[var.index()].discrete)
           throw Error("when-clause assigns '" + sym::ToString(var) + "', which is not a discrete variable",
                       Location{.component = w.origin.component});
-        cw.assign.push_back({SlotOf(var.node()), Emit(value)});
+        cw.assign.push_back({SlotOf(var.node()), Emit(A(value))});
       }
       for (const auto& [var, value] : w.reinits) {
         const sym::Expr target = var.Is(Op::kVar) ? structure::Resolve(s_.aliases, var.node()) : var;
@@ -310,11 +316,18 @@ class Compiler {
           throw Error("reinit(" + sym::ToString(var) + ", ...): '" + sym::ToString(var) +
                           "' is not a state of the sorted model (only integrated variables can be re-initialized)",
                       Location{.component = w.origin.component});
-        cw.reinit.push_back({it->second, Emit(value)});
+        cw.reinit.push_back({it->second, Emit(A(value))});
       }
       m_.when_.push_back(std::move(cw));
     }
     UseTape(&m_.main_, nullptr);
+    // Discrete equations: values in the main tape, so the relations in them generate events.
+    for (const auto& d : flat_.discrete_equations) {
+      if (!d.variable.Is(Op::kVar) || !flat_.variables[d.variable.index()].discrete)
+        throw Error("discrete equation for '" + sym::ToString(d.variable) + "', which is not a discrete variable",
+                    Location{.component = d.origin.component});
+      m_.discrete_eqs_.push_back({SlotOf(d.variable.node()), Emit(A(d.value))});
+    }
   }
 
   void StartValues() {
@@ -509,6 +522,7 @@ Instance::Instance(std::shared_ptr<const CompiledModel> model, const std::vector
   for (const auto& [slot, v] : m.constants_) work_[slot] = v;
   m.const_tape_.Run(work_.data());
   for (const auto& d : m.discrete_) work_[d.slot] = d.start;
+  for (size_t i = 0; i < m.pre_slots_.size(); ++i) work_[m.pre_slots_[i]] = m.pre_start_[i];
   condition_pre_.assign(m.when_.size(), 0);
   tangents_.assign(static_cast<size_t>(m.work_size_) * m.n_colors_, 0.0);
 }
@@ -669,7 +683,28 @@ int Instance::FireWhenClauses(double t, double* y, const double* yp, const std::
   for (const auto& [slot, v] : writes) work_[slot] = v;
   for (const auto& [row, v] : states) y[row] = v;
   *reinit = !states.empty();
+  // Discrete equations see the values from before this step too.
+  for (const auto& [slot, value] : m.discrete_eqs_) {
+    if (work_[slot] != work_[value]) ++fired;
+  }
+  std::vector<double> vals;
+  for (const auto& [slot, value] : m.discrete_eqs_) vals.push_back(work_[value]);
+  for (size_t i = 0; i < vals.size(); ++i) work_[m.discrete_eqs_[i].first] = vals[i];
   return fired;
+}
+
+int Instance::UpdateDiscrete(double t, const double* y, const double* yp) {
+  const CompiledModel& m = *model_;
+  Load(t, y, yp);
+  m.main_.Run(work_.data());
+  int changed = 0;
+  std::vector<double> vals;
+  for (const auto& [slot, value] : m.discrete_eqs_) {
+    vals.push_back(work_[value]);
+    if (work_[slot] != work_[value]) ++changed;
+  }
+  for (size_t i = 0; i < vals.size(); ++i) work_[m.discrete_eqs_[i].first] = vals[i];
+  return changed;
 }
 
 std::vector<std::pair<double, double>> Instance::SampleTimes() const {

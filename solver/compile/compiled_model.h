@@ -118,6 +118,8 @@ class CompiledModel {
   Tape output_tape_;  // outputs, pre() sources and initial equations, after the main tape
   Tape event_tape_;   // when-clause values, at events only
   std::vector<CompiledWhen> when_;
+  std::vector<std::pair<int, int>> discrete_eqs_;  // discrete slot <- value slot (main tape)
+  std::vector<double> pre_start_;                  // initial pre() value per pre slot
   std::vector<DiscreteVar> discrete_;
   std::vector<std::pair<int, double>> constants_;  // slot, value
   std::vector<int> residual_slot_;                 // per row
@@ -161,6 +163,8 @@ class Instance final : public sim::DaeSystem {
   /// marked in `due` (per when-clause, may be empty); writes re-initialized states into y. Returns
   /// how many clauses fired; *reinit is set when a state was re-initialized.
   int FireWhenClauses(double t, double* y, const double* yp, const std::vector<char>& due, bool* reinit);
+  /// Re-evaluates the discrete equations (v := value) at (t, y, yp); returns how many changed.
+  int UpdateDiscrete(double t, const double* y, const double* yp);
   /// (start, interval) of each sampled clause (0, 0 for the others), in this run's parameters.
   std::vector<std::pair<double, double>> SampleTimes() const;
   /// Current value of discrete variable k (as in model().discrete()).

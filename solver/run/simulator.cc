@@ -116,7 +116,9 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
       return res;
     }
     res.init_warnings = rep.warnings;
-    if (inst.UpdateModes(t0, y.data(), yp.data(), nullptr) == 0) break;
+    const int modes = inst.UpdateModes(t0, y.data(), yp.data(), nullptr);
+    const int discrete = inst.UpdateDiscrete(t0, y.data(), yp.data());
+    if (modes == 0 && discrete == 0) break;
     if (iter >= options.max_event_iterations) return fail("initial event iteration did not settle", t0);
   }
   (void)tout1;
