@@ -122,6 +122,24 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
     if (iter >= options.max_event_iterations) return fail("initial event iteration did not settle", t0);
   }
   (void)tout1;
+  if (n == 0) {
+    // Nothing to integrate (a purely algebraic model): evaluate at the output times, with the
+    // relations and discrete equations settled at each.
+    inst.SetInitial(false);
+    for (double t : times) {
+      for (int iter = 0; iter < options.max_event_iterations; ++iter) {
+        const int c = inst.UpdateModes(t, y.data(), yp.data(), nullptr) + inst.UpdateDiscrete(t, y.data(), yp.data());
+        if (c == 0) break;
+      }
+      emit(t);
+      if (options.progress) options.progress(t);
+    }
+    res.ok = true;
+    res.t_end = options.stop;
+    res.init_seconds = Seconds(t_begin, std::chrono::steady_clock::now());
+    sink.End(true, "");
+    return res;
+  }
   sim::Integrator ida(inst, t0, y, yp, id, io);
   inst.UpdatePre(t0, y.data(), yp.data());
   inst.ArmWhenClauses(t0, y.data(), yp.data());
