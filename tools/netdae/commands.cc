@@ -27,17 +27,20 @@ int Main(int argc, char** argv) {
       "  netdae init examples/two_inertias.json --trace\n"
       "  netdae components rotational.Inertia\n"
       "  netdae graph examples/two_inertias.json -o model.svg\n"
+      "  netdae batch study.json -o runs/study -j 8\n"
       "Exit status: 0 success, 1 simulation or initialization failure, 2 bad input or usage.");
   CheckArgs check;
   RunArgs run;
   InitArgs init;
   ComponentsArgs components;
   GraphArgs graph;
+  BatchArgs batch;
   CLI::App* c_check = AddCheck(app, check);
   CLI::App* c_run = AddRun(app, run);
   CLI::App* c_init = AddInit(app, init);
   CLI::App* c_components = AddComponents(app, components);
   CLI::App* c_graph = AddGraph(app, graph);
+  CLI::App* c_batch = AddBatch(app, batch);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -50,6 +53,7 @@ int Main(int argc, char** argv) {
     if (c_init->parsed()) return RunInit(init);
     if (c_components->parsed()) return RunComponents(components);
     if (c_graph->parsed()) return RunGraph(graph);
+    if (c_batch->parsed()) return RunBatch(batch);
   } catch (const Error& e) {
     PrintError(e.what());
     return kExitBadInput;

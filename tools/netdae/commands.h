@@ -56,6 +56,20 @@ struct GraphArgs {
 CLI::App* AddGraph(CLI::App& app, GraphArgs& args);
 int RunGraph(const GraphArgs& args);
 
+struct BatchArgs {
+  std::vector<std::string> inputs;  // the study file, or with --merge the run directories
+  std::string output;
+  int jobs = 0;
+  bool resume = false;
+  std::string shard;  // "K/N"
+  bool merge = false;
+  bool strict = false;
+  bool rebuild_each = false;
+  bool quiet = false;
+};
+CLI::App* AddBatch(CLI::App& app, BatchArgs& args);
+int RunBatch(const BatchArgs& args);
+
 /// Splits "--set" arguments into (path, value) pairs; throws netdae::Error on a malformed one.
 std::vector<std::pair<std::string, std::string>> ParseSets(const std::vector<std::string>& sets);
 
