@@ -11,10 +11,24 @@
 namespace netdae::mechtest {
 namespace {
 
-bool IsMechanical(const std::string& type) {
-  for (const char* family : {"rotational.", "translational.", "powertrain.", "vehicle."})
-    if (type.rfind(family, 0) == 0) return true;
-  return false;
+// The continuous mechanical components (this family's files and rotational/basic.cc); the event-based
+// friction elements are checked where they are written.
+const std::vector<std::string>& MechanicalTypes() {
+  static const std::vector<std::string> types = {
+      "rotational.Fixed", "rotational.Inertia", "rotational.Spring", "rotational.Damper", "rotational.SpringDamper",
+      "rotational.Torque", "rotational.ConstantTorque", "rotational.Speed", "rotational.Position",
+      "rotational.ConstantSpeed", "rotational.IdealGear", "rotational.LossyGear", "rotational.IdealPlanetary",
+      "rotational.BeltPulley", "rotational.Flywheel", "rotational.QuadraticSpeedDependentTorque",
+      "rotational.ParasiticLoad", "rotational.AngleSensor", "rotational.SpeedSensor", "rotational.AccSensor",
+      "rotational.RelAngleSensor", "rotational.RelSpeedSensor", "rotational.TorqueSensor", "rotational.PowerSensor",
+      "translational.Fixed", "translational.Mass", "translational.Spring", "translational.Damper",
+      "translational.SpringDamper", "translational.SwitchedSpringDamper", "translational.Force",
+      "translational.ConstantForce", "translational.Position", "translational.Speed", "translational.PositionSensor",
+      "translational.SpeedSensor", "translational.AccSensor", "translational.RelPositionSensor",
+      "translational.RelSpeedSensor", "translational.ForceSensor", "translational.PowerSensor", "powertrain.CVT",
+      "powertrain.TorqueConverter", "powertrain.Engine", "vehicle.Wheel", "vehicle.Tire",
+      "vehicle.VehicleLongitudinal", "vehicle.OpenDifferential", "vehicle.FinalDrive"};
+  return types;
 }
 
 // Structural variants that change the equations.
@@ -43,39 +57,24 @@ void ExpectBalanced(const std::string& type, std::map<std::string, model::Struct
       << b.inputs << " inputs";
 }
 
-TEST(MechanicsLibrary, EveryMechanicalComponentIsBalanced) {
-  int n = 0;
-  for (const std::string& type : Library().Names()) {
-    if (!IsMechanical(type)) continue;
+TEST(MechanicsLibrary, EveryMechanicalComponentIsRegisteredAndBalanced) {
+  for (const std::string& type : MechanicalTypes()) {
+    ASSERT_NE(Library().Find(type), nullptr) << type;
     ExpectBalanced(type);
-    ++n;
   }
   for (const auto& [type, structural] : Variants()) ExpectBalanced(type, structural);
-  EXPECT_GE(n, 45);
-}
-
-TEST(MechanicsLibrary, TheIssueSixContinuousComponentsAreRegistered) {
-  for (const char* type :
-       {"rotational.IdealGear", "rotational.LossyGear", "rotational.IdealPlanetary", "rotational.BeltPulley",
-        "rotational.Flywheel", "rotational.QuadraticSpeedDependentTorque", "rotational.ParasiticLoad",
-        "rotational.TorqueSensor", "rotational.SpeedSensor", "rotational.PowerSensor", "powertrain.CVT",
-        "powertrain.TorqueConverter", "powertrain.Engine", "translational.Fixed", "translational.Mass",
-        "translational.Spring", "translational.Damper", "translational.SpringDamper", "translational.Force",
-        "translational.Position", "translational.Speed", "translational.ForceSensor", "translational.SpeedSensor",
-        "translational.PositionSensor", "vehicle.Wheel", "vehicle.VehicleLongitudinal", "vehicle.OpenDifferential",
-        "vehicle.FinalDrive"})
-    EXPECT_NE(Library().Find(type), nullptr) << type;
 }
 
 TEST(MechanicsLibrary, EveryParameterHasUnitDescriptionAndAValidDefault) {
-  for (const auto& [name, t] : Library().types()) {
-    if (!IsMechanical(name)) continue;
-    EXPECT_FALSE(t.doc.empty()) << name;
-    EXPECT_FALSE(t.equations.empty()) << name;
-    EXPECT_FALSE(t.source.empty()) << name;
+  for (const std::string& name : MechanicalTypes()) {
+    const model::ComponentType* t = Library().Find(name);
+    ASSERT_NE(t, nullptr) << name;
+    EXPECT_FALSE(t->doc.empty()) << name;
+    EXPECT_FALSE(t->equations.empty()) << name;
+    EXPECT_FALSE(t->source.empty()) << name;
     sym::Context ctx;
     model::ComponentContext cc(ctx, "c", name);
-    const auto comp = t.factory(cc);
+    const auto comp = t->factory(cc);
     for (const auto& p : comp->parameter_specs()) {
       EXPECT_FALSE(p.unit.empty()) << name << "." << p.name;
       EXPECT_FALSE(p.description.empty()) << name << "." << p.name;
