@@ -1,8 +1,10 @@
 // components/signal/sources.cc: signal sources and simple blocks after Modelica.Blocks.Sources and
-// Modelica.Blocks.Math (Constant, Step, Ramp, Sine, Gain).
+// Modelica.Blocks.Math (Constant, Step, Ramp, Sine, Pulse, Gain); RegisterSignal, which also
+// registers the family's other files.
 #include <cmath>
 
 #include "components/families.h"
+#include "components/signal/parts.h"
 
 namespace netdae::components {
 
@@ -82,6 +84,34 @@ class Sine final : public Component {
   }
 };
 
+// MSL keeps the start of the current period in a variable set by a sampled clause; floor() gives
+// the same instant directly, and the relations on it still put an event at every edge.
+class Pulse final : public Component {
+ public:
+  static constexpr std::string_view kType = "signal.Pulse";
+  static constexpr std::string_view kDoc = "Generate a pulse signal of type Real.";
+  static constexpr std::string_view kEquations =
+      "count = floor((time - startTime)/period); T_start = startTime + count*period; y = offset + (if time < "
+      "startTime or (nperiod >= 0 and count >= nperiod) then 0 else if time < T_start + width/100*period then "
+      "amplitude else 0)";
+  static constexpr std::string_view kSource = "Modelica.Blocks.Sources.Pulse";
+  explicit Pulse(ComponentContext& ctx) : Component(ctx) {
+    const Expr amplitude = DeclareParameter("amplitude", 1.0, "1", "amplitude of pulse");
+    const Expr width = DeclareParameter("width", 50.0, "1", "width of pulse in % of period", model::Between(0.0, 100.0));
+    const Expr period = DeclareParameter("period", 1.0, "s", "time for one period", model::Positive());
+    const Expr nperiod = DeclareParameter("nperiod", -1.0, "1", "number of periods (< 0 means infinite number of periods)");
+    const Expr offset = DeclareParameter("offset", 0.0, "1", "offset of output signals");
+    const Expr start = DeclareParameter("startTime", 0.0, "s", "output = offset for time < startTime");
+    const auto& y = DeclarePort("y", Domain::kRealOutput);
+    const Expr t = time();
+    const Expr count = sym::floor((t - start) / period);
+    const Expr t_start = start + count * period;
+    const Expr off = sym::Or(t < start, sym::And(nperiod >= 0.0, count >= nperiod));
+    AddEquation(y.across ==
+                offset + sym::IfThenElse(off, 0.0, sym::IfThenElse(t < t_start + width / 100.0 * period, amplitude, 0.0)));
+  }
+};
+
 class Gain final : public Component {
  public:
   static constexpr std::string_view kType = "signal.Gain";
@@ -103,7 +133,14 @@ void RegisterSignal(model::Registry& r) {
   r.Add<Step>();
   r.Add<Ramp>();
   r.Add<Sine>();
+  r.Add<Pulse>();
   r.Add<Gain>();
+  RegisterSignalTables(r);
+  RegisterSignalMath(r);
+  RegisterSignalContinuous(r);
+  RegisterSignalLogic(r);
+  RegisterSignalDiscrete(r);
+  RegisterSignalSequencer(r);
 }
 
 }  // namespace netdae::components
