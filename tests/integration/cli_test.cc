@@ -170,6 +170,24 @@ TEST(Cli, ReusedSubsystemReachesTheSteadyState) {
   EXPECT_NEAR(csv.Column("s2.shaft.tau").back(), -10.0, 1e-6);
 }
 
+TEST(Cli, ClutchEngagementLocksAtTheMomentumConservingSpeed) {
+  const std::string out = TempPath("clutch.csv");
+  CommandResult r = RunCommand("run " + Source("examples/clutch_engagement.json") + " -o " + out + " -q");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const Csv csv = ReadCsv(out);
+  const auto t = csv.Column("time"), w1 = csv.Column("J1.w"), w2 = csv.Column("J2.w");
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i] > 0.5 && t[i] < 6.7) {
+      EXPECT_NEAR(w1[i], 100 - 12 * (t[i] - 0.5), 1e-6) << t[i];
+      EXPECT_NEAR(w2[i], 4 * (t[i] - 0.5), 1e-6) << t[i];
+    }
+    if (t[i] > 6.8) {
+      EXPECT_NEAR(w1[i], 25.0, 1e-6) << t[i];
+      EXPECT_NEAR(w2[i], 25.0, 1e-6) << t[i];
+    }
+  }
+}
+
 TEST(Cli, SetOverridesAParameter) {
   const std::string out = TempPath("stiff.csv");
   CommandResult r =
