@@ -188,6 +188,19 @@ TEST(Cli, ClutchEngagementLocksAtTheMomentumConservingSpeed) {
   }
 }
 
+TEST(Cli, FailureMidRunKeepsTheResultsAndMarksThemIncomplete) {
+  const std::string out = TempPath("blow_up.csv");
+  CommandResult r = RunCommand("run " + Source("tests/data/models/blow_up.json") + " -o " + out + " -q");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("integration failed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("'f' (Equations): der(x) = x^2"), std::string::npos) << r.out;
+  const Csv csv = ReadCsv(out);
+  EXPECT_TRUE(csv.incomplete);
+  ASSERT_GE(csv.rows.size(), 99u);  // everything up to t = 0.98 at least
+  const auto t = csv.Column("time"), x = csv.Column("f.x");
+  for (size_t i = 0; i < t.size() && t[i] < 0.9; ++i) EXPECT_NEAR(x[i] * (1 - t[i]), 1.0, 1e-4) << t[i];
+}
+
 TEST(Cli, SetOverridesAParameter) {
   const std::string out = TempPath("stiff.csv");
   CommandResult r =
