@@ -472,8 +472,27 @@ InitReport Initialize(compile::Instance& inst, const InitOptions& options) {
       rep.warnings.push_back("redundant initial equation (consistent, ignored): " + sys.row(i).text);
     } else {
       ok = false;
-      rep.failure += "over-determined initial conditions: '" + sys.row(i).text +
-                     "' conflicts with the other initial equations (residual " + std::to_string(v[i]) + ")\n";
+      // Name the initial equations it contradicts: those sharing an unknown with it.
+      auto who = [&](int row) {
+        const int mr = sys.row(row).model_row;
+        if (mr < sys.n()) return std::string();
+        const std::string& c = m.init_equations()[mr - sys.n()].component;
+        return c.empty() ? std::string() : " (component '" + c + "')";
+      };
+      std::string others;
+      const auto& mine = sys.row(i).columns;
+      for (int j = 0; j < sys.NumRows(); ++j) {
+        if (j == i || sys.row(j).model_row < sys.n()) continue;
+        const auto& theirs = sys.row(j).columns;
+        bool shared = false;
+        for (int c : mine) shared = shared || std::binary_search(theirs.begin(), theirs.end(), c);
+        if (shared) others += (others.empty() ? "'" : ", '") + sys.row(j).text + "'" + who(j);
+      }
+      rep.failure += "over-determined initial conditions: '" + sys.row(i).text + "'" + who(i) +
+                     (others.empty() ? " conflicts with the other initial equations"
+                                     : " contradicts " + others + "; remove one of them or make it a guess "
+                                                                   "({\"value\": ..., \"fixed\": false})") +
+                     " (residual " + std::to_string(v[i]) + ")\n";
     }
   }
   {

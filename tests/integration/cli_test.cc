@@ -201,6 +201,23 @@ TEST(Cli, FailureMidRunKeepsTheResultsAndMarksThemIncomplete) {
   for (size_t i = 0; i < t.size() && t[i] < 0.9; ++i) EXPECT_NEAR(x[i] * (1 - t[i]), 1.0, 1e-4) << t[i];
 }
 
+TEST(Cli, ConflictingFixedStartsNameBothVariablesAndComponents) {
+  CommandResult r = RunCommand("init " + Source("tests/data/models/conflicting_starts.json"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("over-determined initial conditions: 'J2.w = 0 (fixed start of J2.w)' (component 'J2') "
+                       "contradicts 'J1.w = 10 (fixed start of J1.w)' (component 'J1')"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(Cli, InitTraceReportsThePasses) {
+  CommandResult r = RunCommand("init " + Source("examples/custom_equations.json") + " --trace");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("initialization full:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(converged)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fw.w = 314.159"), std::string::npos) << r.out;
+}
+
 TEST(Cli, SetOverridesAParameter) {
   const std::string out = TempPath("stiff.csv");
   CommandResult r =
