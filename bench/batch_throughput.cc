@@ -37,8 +37,8 @@ std::string ChainNetlist(int n) {
     os << "  [\"J" << i << ".flange_b\", \"s" << i << ".flange_a\"], [\"s" << i << ".flange_b\", \"J" << i + 1
        << ".flange_a\"]" << (i + 2 < n ? "," : "") << "\n";
   }
-  os << "],\n\"experiment\": {\"stop\": 1, \"interval\": 0.01, \"rtol\": 1e-6},\n\"outputs\": [\"J0.w\", \"J"
-     << n - 1 << ".w\"]}\n";
+  os << "],\n\"experiment\": {\"stop\": 1, \"interval\": 0.01, \"rtol\": 1e-6},\n\"outputs\": [\"J0.w\", \"J" << n - 1
+     << ".w\"]}\n";
   return os.str();
 }
 
@@ -97,8 +97,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const batch::BatchReport r = batch::RunStudy(study, loader, *lib.units, o);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("  %-28s %3zu cases (%zu failed) in %7.3f s: %7.2f cases/s (base build %.3f s)\n", name.c_str(),
-                r.ran, r.failed, s, double(r.ran) / s, r.base_build_seconds);
+    std::printf("  %-28s %3zu cases (%zu failed) in %7.3f s: %7.2f cases/s (base build %.3f s)\n", name.c_str(), r.ran,
+                r.failed, s, double(r.ran) / s, r.base_build_seconds);
     return s;
   };
   std::printf("batch throughput: chain of %d inertias, %d cases, %u hardware threads\n", inertias,
@@ -109,9 +109,9 @@ int main(int argc, char** argv) {
   std::printf("-j 2 vs -j 1: %.2fx the throughput\n", j1 / j2);
   std::printf("sharing the compiled model vs rebuilding each case (-j 1): %.2fx faster (%.1f ms saved per case)\n",
               rebuild / j1, 1e3 * (rebuild - j1) / (8 * ((cases + 7) / 8)));
-  const bool same = Strip((dir / "shared_j1/summary.csv").string()) == Strip((dir / "shared_j2/summary.csv").string()) &&
-                    Strip((dir / "shared_j1/summary.csv").string()) ==
-                        Strip((dir / "rebuild_each_j1/summary.csv").string());
+  const bool same =
+      Strip((dir / "shared_j1/summary.csv").string()) == Strip((dir / "shared_j2/summary.csv").string()) &&
+      Strip((dir / "shared_j1/summary.csv").string()) == Strip((dir / "rebuild_each_j1/summary.csv").string());
   std::printf("summaries identical apart from timings and the model column: %s\n", same ? "yes" : "NO");
   return same ? 0 : 1;
 }

@@ -54,7 +54,7 @@ uint64_t Xoshiro256::Below(uint64_t n) {
 }
 
 double NormalQuantile(double p) {
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                                  1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
                                  6.680131188771972e+01, -1.328068155288572e+01};
@@ -217,8 +217,7 @@ std::vector<Case> GenerateCases(const Study& study) {
   for (size_t i = 0; i < cases.size(); ++i) {
     if (seen.insert(cases[i].id).second) continue;
     const Location where = i >= generated ? study.cases[i - generated].where : study.design.where;
-    throw Error("two cases have the id '" + cases[i].id + "' (generated cases are numbered c0001, c0002, ...)",
-                where);
+    throw Error("two cases have the id '" + cases[i].id + "' (generated cases are numbered c0001, c0002, ...)", where);
   }
   return cases;
 }

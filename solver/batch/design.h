@@ -13,7 +13,7 @@ namespace netdae::batch {
 
 /// One case of a study: what it sets, on top of the base netlist, and its experiment overrides.
 struct Case {
-  std::string id;  // "c0001", or the id a written case gives
+  std::string id;                                      // "c0001", or the id a written case gives
   std::vector<std::pair<std::string, SetValue>> sets;  // path -> value, in factor order
   ExperimentOverride experiment;                       // the case's own (over the study's)
 };

@@ -13,7 +13,7 @@ namespace netdae::batch {
 
 namespace {
 
-const char* const kPointwise1[] = {"abs",  "sqrt", "exp",  "log",  "log10", "sin",  "cos",  "tan",  "asin",
+const char* const kPointwise1[] = {"abs",  "sqrt", "exp",  "log",  "log10", "sin",  "cos",   "tan", "asin",
                                    "acos", "atan", "sinh", "cosh", "tanh",  "sign", "floor", "ceil"};
 const char* const kAggregates1[] = {"max", "min", "mean", "rms", "integral", "final", "initial", "first_time"};
 

@@ -223,8 +223,14 @@ std::map<std::string, double> StatsMap(const run::RunResult& r) {
           {"integrate_seconds", r.integrate_seconds}};
 }
 
-const char* const kStatColumns[] = {"steps",  "residual_evals", "jacobian_evals", "nonlinear_iterations",
-                                    "nonlinear_conv_failures", "error_test_failures", "events", "t_end"};
+const char* const kStatColumns[] = {"steps",
+                                    "residual_evals",
+                                    "jacobian_evals",
+                                    "nonlinear_iterations",
+                                    "nonlinear_conv_failures",
+                                    "error_test_failures",
+                                    "events",
+                                    "t_end"};
 const char* const kTimeColumns[] = {"build_time_s", "init_time_s", "integrate_time_s", "wall_time_s"};
 
 class Runner {
@@ -234,7 +240,8 @@ class Runner {
 
   BatchReport Run() {
     if (opt_.shards < 1 || opt_.shard < 1 || opt_.shard > opt_.shards)
-      throw Error("--shard K/N needs 1 <= K <= N, got " + std::to_string(opt_.shard) + "/" + std::to_string(opt_.shards));
+      throw Error("--shard K/N needs 1 <= K <= N, got " + std::to_string(opt_.shard) + "/" +
+                  std::to_string(opt_.shards));
     cases_ = GenerateCases(study_);
     report_.cases = cases_.size();
     for (const MetricDef& m : study_.metrics)
@@ -288,8 +295,9 @@ class Runner {
     if (path.rfind(kExperimentPrefix, 0) == 0) {
       for (const auto& p : flat.parameters) {
         if (p.name.rfind(kExperimentPrefix, 0) == 0) {
-          throw Error("factor " + Quote(path) + " is ambiguous: the model has a component 'experiment', and "
-                      "'experiment.' paths set the experiment in a study",
+          throw Error("factor " + Quote(path) +
+                          " is ambiguous: the model has a component 'experiment', and "
+                          "'experiment.' paths set the experiment in a study",
                       where);
         }
       }
@@ -436,7 +444,8 @@ class Runner {
         fs::exists(ManifestPath(dir)) ? netlist::ReadTextFile(ManifestPath(dir), "manifest") : std::string();
     if (!existing.empty()) {
       if (existing != m.Text()) {
-        throw Error("'" + dir + "' holds the results of another study, or this study or its netlist changed since "
+        throw Error("'" + dir +
+                    "' holds the results of another study, or this study or its netlist changed since "
                     "that run started: use another output directory");
       }
     } else {
@@ -497,9 +506,9 @@ class Runner {
         const bool finished =
             cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return workers_done_ == threads.size(); });
         progress_.elapsed = Since(t0);
-        progress_.eta = progress_.done > 0 ? progress_.elapsed / double(progress_.done) *
-                                                 double(progress_.total - progress_.done)
-                                           : -1.0;
+        progress_.eta = progress_.done > 0
+                            ? progress_.elapsed / double(progress_.done) * double(progress_.total - progress_.done)
+                            : -1.0;
         if (opt_.progress) opt_.progress(progress_);
         if (finished) break;
       }
@@ -747,7 +756,8 @@ class Runner {
     }
     std::string text = header_ + "\n";
     for (const std::string& r : rows) text += r + "\n";
-    report_.summary_path = sharded ? ShardSummaryPath(opt_.out_dir, opt_.shard, opt_.shards) : SummaryPath(opt_.out_dir);
+    report_.summary_path =
+        sharded ? ShardSummaryPath(opt_.out_dir, opt_.shard, opt_.shards) : SummaryPath(opt_.out_dir);
     WriteFileAtomic(report_.summary_path, text);
     report_.failed_in_summary = CountFailures(header_, rows);
   }

@@ -30,8 +30,8 @@ using ModelLoader = std::function<SortedModel(const std::vector<std::pair<std::s
 
 /// How far a run has got (for a progress display).
 struct BatchProgress {
-  size_t total = 0;    // cases this run executes (not those a resume skips)
-  size_t done = 0;     // finished, failed ones included
+  size_t total = 0;  // cases this run executes (not those a resume skips)
+  size_t done = 0;   // finished, failed ones included
   size_t failed = 0;
   size_t running = 0;
   double elapsed = 0;  // s
@@ -58,9 +58,9 @@ struct CaseFailure {
 };
 
 struct BatchReport {
-  size_t cases = 0;     // in the study
-  size_t selected = 0;  // in this shard
-  size_t skipped = 0;   // found done by --resume
+  size_t cases = 0;                    // in the study
+  size_t selected = 0;                 // in this shard
+  size_t skipped = 0;                  // found done by --resume
   size_t ran = 0, ok = 0, failed = 0;  // this run
   size_t failed_in_summary = 0;        // failed rows in the summary written (skipped cases too)
   size_t shared = 0, rebuilt = 0;      // this run's cases on the shared model / on a rebuilt one

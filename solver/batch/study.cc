@@ -47,11 +47,11 @@ std::string KindOf(const Json& j) {
   }
 }
 
-const std::vector<std::string> kTopKeys = {"$schema", "netdae_study", "name",       "description", "model", "factors",
+const std::vector<std::string> kTopKeys = {"$schema", "netdae_study", "name",       "description", "model",  "factors",
                                            "design",  "cases",        "experiment", "metrics",     "results"};
-const std::vector<std::string> kFactorKeys = {"values", "range",    "count", "scale", "distribution", "min",  "max",
-                                              "mean",   "sd",       "mu",    "sigma", "unit",         "baseline",
-                                              "description"};
+const std::vector<std::string> kFactorKeys = {"values", "range", "count",    "scale",      "distribution",
+                                              "min",    "max",   "mean",     "sd",         "mu",
+                                              "sigma",  "unit",  "baseline", "description"};
 const std::vector<std::string> kDesignKeys = {"type", "samples", "seed"};
 const std::vector<std::string> kDesignTypes = {"full_factorial", "one_at_a_time", "latin_hypercube", "cases"};
 const std::vector<std::string> kCaseKeys = {"id", "description", "set", "experiment"};
@@ -101,8 +101,8 @@ class StudyReader {
       } else if (r == "none") {
         s.results = ResultFormat::kNone;
       } else {
-        Fail("/results", "unknown result format " + Quote(r) + " (csv, hdf5 or none)" +
-                             model::DidYouMean(r, kResultFormats));
+        Fail("/results",
+             "unknown result format " + Quote(r) + " (csv, hdf5 or none)" + model::DidYouMean(r, kResultFormats));
       }
     }
     CheckDesign(s);
@@ -147,8 +147,8 @@ class StudyReader {
     }
     const Json& v = root["netdae_study"];
     if (!v.is_number_integer() || v.get<long long>() != kStudyFormatVersion) {
-      Fail("/netdae_study", "unsupported study format " + v.dump() + ": this netdae reads \"netdae_study\": " +
-                                std::to_string(kStudyFormatVersion));
+      Fail("/netdae_study", "unsupported study format " + v.dump() +
+                                ": this netdae reads \"netdae_study\": " + std::to_string(kStudyFormatVersion));
     }
   }
 
@@ -201,13 +201,14 @@ class StudyReader {
     time("max_step", e.max_step, true, false);
     if (e.max_step && *e.max_step < 0) Fail(ptr + "/max_step", "\"max_step\" must be >= 0 (0: no limit)");
     if (e.start && e.stop && !(*e.stop > *e.start)) {
-      Fail(ptr + "/stop", "\"stop\" (" + FormatNumber(*e.stop) + ") must be greater than \"start\" (" +
-                              FormatNumber(*e.start) + ")");
+      Fail(ptr + "/stop",
+           "\"stop\" (" + FormatNumber(*e.stop) + ") must be greater than \"start\" (" + FormatNumber(*e.start) + ")");
     }
     if (j.contains("times")) {
       if (e.interval) Fail(ptr + "/times", "give either \"interval\" or \"times\", not both");
       const Json& t = j["times"];
-      if (!t.is_array() || t.empty()) Fail(ptr + "/times", "expected a non-empty list of output times, got " + KindOf(t));
+      if (!t.is_array() || t.empty())
+        Fail(ptr + "/times", "expected a non-empty list of output times, got " + KindOf(t));
       std::vector<double> times;
       for (size_t i = 0; i < t.size(); ++i) {
         const std::string p = ptr + "/times/" + std::to_string(i);
@@ -285,8 +286,8 @@ class StudyReader {
       return f;
     }
     if (!j.is_object()) {
-      Fail(ptr, "expected a list of values or an object with \"values\", \"range\" or \"distribution\", got " +
-                    KindOf(j));
+      Fail(ptr,
+           "expected a list of values or an object with \"values\", \"range\" or \"distribution\", got " + KindOf(j));
     }
     CheckKeys(j, ptr, kFactorKeys, "a factor");
     if (j.contains("unit")) {
@@ -364,9 +365,8 @@ class StudyReader {
       f.distribution = Distribution::kLogNormal;
       params = {"mu", "sigma"};
     } else {
-      Fail(ptr + "/distribution",
-           "unknown distribution " + Quote(d) + " (uniform, loguniform, normal, lognormal)" +
-               model::DidYouMean(d, kDistributions));
+      Fail(ptr + "/distribution", "unknown distribution " + Quote(d) + " (uniform, loguniform, normal, lognormal)" +
+                                      model::DidYouMean(d, kDistributions));
     }
     std::vector<std::string> keys = params;
     keys.push_back("distribution");
@@ -412,12 +412,14 @@ class StudyReader {
     } else if (type == "cases") {
       s.design.type = DesignType::kCasesOnly;
     } else {
-      Fail(type_ptr, "unknown design " + Quote(type) + " (" + JoinTypes() + ")" + model::DidYouMean(type, kDesignTypes));
+      Fail(type_ptr,
+           "unknown design " + Quote(type) + " (" + JoinTypes() + ")" + model::DidYouMean(type, kDesignTypes));
     }
     const bool lhs = s.design.type == DesignType::kLatinHypercube;
     if (d.is_object()) {
       for (const char* k : {"samples", "seed"}) {
-        if (d.contains(k) && !lhs) Fail(std::string("/design/") + k, std::string("\"") + k + "\" is for latin_hypercube designs");
+        if (d.contains(k) && !lhs)
+          Fail(std::string("/design/") + k, std::string("\"") + k + "\" is for latin_hypercube designs");
       }
     }
     if (lhs) {
@@ -428,8 +430,10 @@ class StudyReader {
       s.design.samples = static_cast<int>(n);
       if (d.contains("seed")) {
         const Json& seed = d["seed"];
-        if (!seed.is_number_integer() || (seed.is_number_integer() && !seed.is_number_unsigned() && seed.get<long long>() < 0))
-          Fail("/design/seed", "expected a seed (an integer >= 0), got " + (seed.is_number() ? seed.dump() : KindOf(seed)));
+        if (!seed.is_number_integer() ||
+            (seed.is_number_integer() && !seed.is_number_unsigned() && seed.get<long long>() < 0))
+          Fail("/design/seed",
+               "expected a seed (an integer >= 0), got " + (seed.is_number() ? seed.dump() : KindOf(seed)));
         s.design.seed = seed.get<uint64_t>();
       }
     }
@@ -449,14 +453,16 @@ class StudyReader {
       if (c.contains("id")) {
         d.id = String(c["id"], ptr + "/id", "a case id");
         if (!IsCaseId(d.id)) {
-          Fail(ptr + "/id", "case id " + Quote(d.id) +
-                                " must be letters, digits, '_', '-' or '.' (it names files), not starting with '.' or '-'");
+          Fail(ptr + "/id",
+               "case id " + Quote(d.id) +
+                   " must be letters, digits, '_', '-' or '.' (it names files), not starting with '.' or '-'");
         }
       }
       if (c.contains("description")) d.description = String(c["description"], ptr + "/description", "a string");
       if (c.contains("set")) {
         const Json& set = c["set"];
-        if (!set.is_object()) Fail(ptr + "/set", "expected an object of parameter paths and values, got " + KindOf(set));
+        if (!set.is_object())
+          Fail(ptr + "/set", "expected an object of parameter paths and values, got " + KindOf(set));
         for (auto it = set.begin(); it != set.end(); ++it) {
           const std::string p = ptr + "/set/" + netlist::EscapePointerToken(it.key());
           CheckPath(it.key(), p);
@@ -489,8 +495,8 @@ class StudyReader {
         if (v.contains("unit")) m.unit = String(v["unit"], ptr + "/unit", "a unit label");
         if (v.contains("description")) m.description = String(v["description"], ptr + "/description", "a string");
       } else if (!v.is_string()) {
-        Fail(ptr, "expected a metric expression or an object {\"expr\": ..., \"from\": ..., \"to\": ...}, got " +
-                      KindOf(v));
+        Fail(ptr,
+             "expected a metric expression or an object {\"expr\": ..., \"from\": ..., \"to\": ...}, got " + KindOf(v));
       }
       const Json& e = v.is_object() ? v["expr"] : v;
       const std::string text = String(e, expr_ptr, "a metric expression");
@@ -512,11 +518,12 @@ class StudyReader {
       case DesignType::kOneAtATime:
         for (const Factor& f : s.factors) {
           if (f.distribution == Distribution::kNone) continue;
-          throw Error(
-              "factor " + Quote(f.path) + " has a distribution (or a range without \"count\"), which has no levels "
-              "for a " + std::string(s.design.type == DesignType::kOneAtATime ? "one_at_a_time" : "full_factorial") +
-                  " design: give \"values\" or a \"range\" with a \"count\", or use a latin_hypercube design",
-              f.where);
+          throw Error("factor " + Quote(f.path) +
+                          " has a distribution (or a range without \"count\"), which has no levels "
+                          "for a " +
+                          std::string(s.design.type == DesignType::kOneAtATime ? "one_at_a_time" : "full_factorial") +
+                          " design: give \"values\" or a \"range\" with a \"count\", or use a latin_hypercube design",
+                      f.where);
         }
         break;
       case DesignType::kLatinHypercube:
@@ -524,8 +531,9 @@ class StudyReader {
         break;
       case DesignType::kCasesOnly:
         if (!s.factors.empty()) {
-          Fail("/factors", "the \"cases\" design runs only the written \"cases\": remove \"factors\" or choose "
-                           "another design");
+          Fail("/factors",
+               "the \"cases\" design runs only the written \"cases\": remove \"factors\" or choose "
+               "another design");
         }
         break;
     }

@@ -36,8 +36,8 @@ struct Factor {
   std::string path;
   std::vector<SetValue> levels;  // "values", or the points of a "range" (empty for a distribution)
   Distribution distribution = Distribution::kNone;
-  double a = 0.0, b = 0.0;  // uniform/loguniform: min, max; normal: mean, sd; lognormal: mu, sigma (of ln x)
-  std::string unit;         // unit of numbers made from a range or a distribution; empty: SI
+  double a = 0.0, b = 0.0;           // uniform/loguniform: min, max; normal: mean, sd; lognormal: mu, sigma (of ln x)
+  std::string unit;                  // unit of numbers made from a range or a distribution; empty: SI
   std::optional<SetValue> baseline;  // one-at-a-time designs; absent: the netlist's own value
   Location where;
 };
@@ -63,8 +63,8 @@ enum class DesignType { kFullFactorial, kOneAtATime, kLatinHypercube, kCasesOnly
 
 struct Design {
   DesignType type = DesignType::kFullFactorial;
-  int samples = 0;     // Latin hypercube
-  uint64_t seed = 0;   // Latin hypercube
+  int samples = 0;    // Latin hypercube
+  uint64_t seed = 0;  // Latin hypercube
   Location where;
 };
 

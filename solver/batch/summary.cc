@@ -141,8 +141,8 @@ std::string Fingerprint(const std::string& text) {
 }
 
 std::string Manifest::Text() const {
-  std::string s = "netdae batch manifest 1\nfingerprint " + fingerprint + "\ncases " +
-                  std::to_string(case_ids.size()) + "\nheader " + header + "\n";
+  std::string s = "netdae batch manifest 1\nfingerprint " + fingerprint + "\ncases " + std::to_string(case_ids.size()) +
+                  "\nheader " + header + "\n";
   for (const std::string& id : case_ids) s += id + "\n";
   return s;
 }
@@ -185,7 +185,8 @@ std::map<std::string, std::string> SummaryRows(const std::string& dir, const std
     if (name.rfind("summary", 0) != 0 || e.path().extension() != ".csv") continue;
     const std::vector<std::string> lines = Lines(ReadAll(e.path().string()));
     if (lines.empty() || lines[0] != header) {
-      throw Error("'" + e.path().string() + "' is not a summary of this study (its header differs from the manifest's)");
+      throw Error("'" + e.path().string() +
+                  "' is not a summary of this study (its header differs from the manifest's)");
     }
     for (size_t i = 1; i < lines.size(); ++i) rows.emplace(lines[i].substr(0, lines[i].find(',')), lines[i]);
   }
@@ -250,8 +251,8 @@ MergeReport MergeRuns(const std::vector<std::string>& dirs, const std::string& o
     for (size_t i = 0; i < missing.size() && i < 10; ++i) list += (i ? ", " : "") + missing[i];
     if (missing.size() > 10) list += ", ...";
     throw IncompleteRun(std::to_string(missing.size()) + " of " + std::to_string(first->case_ids.size()) +
-                " cases have no result in the directories given: " + list +
-                " (run their shards, or resume them with --resume)");
+                        " cases have no result in the directories given: " + list +
+                        " (run their shards, or resume them with --resume)");
   }
   const std::string out = out_dir.empty() ? dirs[0] : out_dir;
   std::error_code ec;

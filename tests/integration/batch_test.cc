@@ -248,7 +248,7 @@ TEST(BatchDesign, LatinHypercubePutsOneSampleInEveryStratumAndRepeatsWithItsSeed
     EXPECT_NE(c.sets[1].second.text.find(" N*m/rad"), std::string::npos);
     ++levels[c.sets[2].second.text];
   }
-  EXPECT_EQ(strata.size(), 8u);  // each eighth of [1, 3] exactly once
+  EXPECT_EQ(strata.size(), 8u);                                    // each eighth of [1, 3] exactly once
   for (const auto& [level, n] : levels) EXPECT_EQ(n, 2) << level;  // 8 samples over 4 levels
   const auto again = batch::GenerateCases(StudyFromText(text, *units));
   for (size_t i = 0; i < cases.size(); ++i) EXPECT_EQ(again[i].sets[1].second.text, cases[i].sets[1].second.text);
@@ -286,16 +286,16 @@ TEST(BatchStudy, MistakesNameTheirJsonPointer) {
   const std::string head = R"({"netdae_study": 1, "model": "two_inertias.json", )";
   EXPECT_NE(message(R"({"model": "two_inertias.json", "cases": [{}]})").find("missing \"netdae_study\""),
             std::string::npos);
-  EXPECT_NE(message(head + R"("factor": {}})").find("/factor: unknown key 'factor' in a study (did you mean "
-                                                    "'factors'?)"),
+  EXPECT_NE(message(head + R"("factor": {}})")
+                .find("/factor: unknown key 'factor' in a study (did you mean "
+                      "'factors'?)"),
             std::string::npos)
       << message(head + R"("factor": {}})");
   EXPECT_NE(message(head + R"("factors": {"J1.J": {"range": [1, 2], "cont": 3}}})").find("/factors/J1.J/cont"),
             std::string::npos);
   EXPECT_NE(message(head + R"("factors": {"J1.J": {"values": [1, {}]}}})").find("/factors/J1.J/values/1"),
             std::string::npos);
-  EXPECT_NE(message(head + R"("factors": {"J1.J": {"range": [1, 2]}}})").find("latin_hypercube"),
-            std::string::npos);
+  EXPECT_NE(message(head + R"("factors": {"J1.J": {"range": [1, 2]}}})").find("latin_hypercube"), std::string::npos);
   EXPECT_NE(message(head + R"("factors": {"J1.J": [1]}, "design": {"type": "latin_hypercub"}})")
                 .find("/design/type: unknown design 'latin_hypercub'"),
             std::string::npos);
@@ -510,6 +510,24 @@ TEST(BatchRun, SharingTheCompiledModelGivesWhatRebuildingEachCaseGives) {
   ASSERT_EQ(RunNetdae("batch " + Data("factorial.json") + " -o " + rebuilt + " -q --rebuild-each").status, 0);
   EXPECT_EQ(ReadSummary(rebuilt + "/summary.csv").Str(0, "model"), "rebuilt");
   EXPECT_EQ(WithoutTimings(shared + "/summary.csv", {"model"}), WithoutTimings(rebuilt + "/summary.csv", {"model"}));
+}
+
+TEST(BatchRun, OneAtATimeWithTheExperimentAsAFactor) {
+  const std::string dir = FreshDir("oat");
+  const CommandResult r = RunNetdae("batch " + Data("oat_experiment.json") + " -o " + dir + " -q -j 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const Summary s = ReadSummary(dir + "/summary.csv");
+  ASSERT_EQ(s.rows.size(), 4u);  // the baseline, J1.J = 2, stop = 0.2 s, stop = 0.4 s
+  EXPECT_EQ(s.names[s.Col("experiment.stop")], "experiment.stop [s]");
+  const double expected[][3] = {{1, 0.3, 0.3}, {2, 0.3, 0.3}, {1, 0.2, 0.2}, {1, 0.4, 0.4}};
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(s.Num(i, "J1.J"), expected[i][0]) << i;
+    EXPECT_EQ(s.Num(i, "experiment.stop"), expected[i][1]) << i;
+    EXPECT_NEAR(s.Num(i, "t_last"), expected[i][2], 1e-12) << i;
+    // J2.w = J1/(J1+J2) (1 - cos(omega t)) at t = 0.1 s.
+    const double J1 = expected[i][0], omega = std::sqrt(100 * (J1 + 2) / (J1 * 2));
+    EXPECT_NEAR(s.Num(i, "w2_at"), J1 / (J1 + 2) * (1 - std::cos(omega * 0.1)), 1e-6) << i;
+  }
 }
 
 TEST(BatchRun, StructuralFactorsAreRebuiltOncePerStructure) {

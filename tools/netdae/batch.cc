@@ -150,8 +150,8 @@ int RunBatch(const BatchArgs& args) {
   constexpr size_t kListed = 20;
   for (size_t i = 0; i < r.failures.size() && i < kListed; ++i) {
     const auto& f = r.failures[i];
-    std::cerr << "netdae: case " << f.id << " failed (" << f.status << "): " << f.message.substr(0, f.message.find('\n'))
-              << "\n";
+    std::cerr << "netdae: case " << f.id << " failed (" << f.status
+              << "): " << f.message.substr(0, f.message.find('\n')) << "\n";
   }
   if (r.failures.size() > kListed) std::cerr << "netdae: ... and " << r.failures.size() - kListed << " more\n";
   if (!args.quiet) {
