@@ -567,7 +567,7 @@ class Runner {
       e.built = true;
       try {
         e.model = BuildModel(loader_, e.sets, needed_);
-      } catch (const Error& err) {
+      } catch (const std::exception& err) {  // netdae::Error above all; anything else is this case's too
         e.error = err.what();
       }
     }
@@ -599,7 +599,7 @@ class Runner {
       o.shared = false;
       try {
         model = BuildModel(loader_, p.all, needed_);
-      } catch (const Error& e) {
+      } catch (const std::exception& e) {
         fail("build_error", e.what());
       }
     } else if (p.key.empty()) {
@@ -671,12 +671,14 @@ class Runner {
         fail("sim_error", e.what());
       }
       if (file) {
+        // A run that threw never ended its results: the file says why it stops where it does.
+        const std::string why = tee.message().empty() ? o.message : tee.message();
         if (h5) {
           h5->SetStats(StatsMap(r));
           std::lock_guard<std::mutex> lock(Hdf5Mutex());
-          file->End(tee.complete(), tee.message());
+          file->End(tee.complete(), why);
         } else {
-          file->End(tee.complete(), tee.message());
+          file->End(tee.complete(), why);
         }
         file.reset();
         CommitFile(temp, result_path);
