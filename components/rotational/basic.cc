@@ -176,7 +176,7 @@ class Position final : public Component {
       "Forced movement of a flange by a reference angle signal (exact: index reduction; else 2nd-order filter).";
   static constexpr std::string_view kEquations =
       "phi = flange.phi; w = der(phi); a = der(w); exact: phi = phi_ref; not exact: "
-      "a = ((phi_ref - phi)*w_crit - af*w)*(w_crit/af), af = 1.3617, w_crit = 2*pi*f_crit";
+      "a = ((phi_ref - phi)*w_crit - af*w)*(w_crit/bf), af = 1.3617, bf = 0.6180, w_crit = 2*pi*f_crit";
   static constexpr std::string_view kSource = "Modelica.Mechanics.Rotational.Sources.Position";
   explicit Position(ComponentContext& ctx) : Component(ctx) {
     const bool exact = GetBool("exact", false, "true: follow phi_ref exactly (its derivatives are needed)");
@@ -189,14 +189,14 @@ class Position final : public Component {
     if (exact) {
       AddEquation(phi == phi_ref.across);
     } else {
-      // Critically damped Bessel filter of MSL: af = 1.3617, bf = 0.6180 (bf unused for order 2 form).
-      const double af = 1.3617;
+      // MSL's second-order critically damped filter: af = 1.3617, bf = 0.6180.
+      const double af = 1.3617, bf = 0.6180;
       const Expr w = DeclareVariable("w", "rad/s", "angular speed of the flange");
       const Expr a = DeclareVariable("a", "rad/s^2", "angular acceleration of the flange");
       const Expr w_crit = 2 * M_PI * f_crit;
       AddEquation(w == sym::der(phi));
       AddEquation(a == sym::der(w));
-      AddEquation(a == ((phi_ref.across - phi) * w_crit - af * w) * (w_crit / af));
+      AddEquation(a == ((phi_ref.across - phi) * w_crit - af * w) * (w_crit / bf));
     }
   }
 };

@@ -59,7 +59,7 @@ MuTable MakeMuTable(sym::Context& ctx, const model::Table& rows, const Component
 // The PartialFriction state machine on top of the relative speed and acceleration w and a, the
 // path variable sa and the normal-force quantities. Adds the discrete equations and the continuous
 // ones for a (acceleration as a function of sa) and returns the friction torque expression.
-Expr StickSlip(Component& c, sym::Context& ctx, const MuTable& mu, Expr w, Expr a, Expr sa, Expr fn, Expr cgeo,
+Expr StickSlip(sym::Context& ctx, const MuTable& mu, Expr w, Expr a, Expr sa, Expr fn, Expr cgeo,
                Expr peak, Expr w_small, const std::function<Expr(const std::string&, const std::string&, double)>& discrete,
                const std::function<void(const sym::Equation&)>& add,
                const std::function<void(const Expr&, const Expr&)>& add_discrete) {
@@ -143,7 +143,7 @@ class Clutch final : public Component {
       return DeclareVariable(n, "1", d, {.start = start, .fixed = true, .discrete = true});
     };
     const Expr friction = StickSlip(
-        *this, sym(), mu, w_rel, a_rel, sa, fn, cgeo, peak, w_small, discrete,
+        sym(), mu, w_rel, a_rel, sa, fn, cgeo, peak, w_small, discrete,
         [this](const sym::Equation& e) { AddEquation(e); },
         [this](const Expr& v, const Expr& value) { AddDiscreteEquation(v, value); });
     AddEquation(tau == friction);
@@ -189,7 +189,7 @@ class Brake final : public Component {
       return DeclareVariable(n, "1", d, {.start = start, .fixed = true, .discrete = true});
     };
     const Expr friction = StickSlip(
-        *this, sym(), mu, w, acc, sa, fn, cgeo, peak, w_small, discrete,
+        sym(), mu, w, acc, sa, fn, cgeo, peak, w_small, discrete,
         [this](const sym::Equation& e) { AddEquation(e); },
         [this](const Expr& v, const Expr& value) { AddDiscreteEquation(v, value); });
     AddEquation(tau == friction);

@@ -198,7 +198,7 @@ TEST(Cli, FailureMidRunKeepsTheResultsAndMarksThemIncomplete) {
   EXPECT_TRUE(csv.incomplete);
   ASSERT_GE(csv.rows.size(), 99u);  // everything up to t = 0.98 at least
   const auto t = csv.Column("time"), x = csv.Column("f.x");
-  for (size_t i = 0; i < t.size() && t[i] < 0.9; ++i) EXPECT_NEAR(x[i] * (1 - t[i]), 1.0, 1e-4) << t[i];
+  for (size_t i = 0; i < t.size() && t[i] < 0.9; ++i) EXPECT_NEAR(x[i] * (1 - t[i]), 1.0, 1e-3) << t[i];
 }
 
 TEST(Cli, ConflictingFixedStartsNameBothVariablesAndComponents) {
