@@ -229,3 +229,82 @@ TEST(Engine, SampledClauseHoldsItsValueBetweenTicks) {
 
 }  // namespace
 }  // namespace netdae::testing
+
+namespace netdae::testing {
+namespace {
+
+// Two inertias joined by an ideal gear (ratio 3) and driven by an exact speed source on the first:
+// both speeds are prescribed, the gear's torque follows from the accelerations (index 2).
+TEST(Engine, GearedInertiasDrivenByASpeedSourceAreIndexReduced) {
+  Pipeline p;
+  p.Add("ref", "signal.Sine");
+  p.Add("speed", "rotational.Speed", {{"exact", true}});
+  p.Add("J1", "rotational.Inertia");
+  p.Add("gear", "rotational.IdealGear");
+  p.Add("J2", "rotational.Inertia");
+  p.Connect({"ref.y", "speed.w_ref"});
+  p.Connect({"speed.flange", "J1.flange_a"});
+  p.Connect({"J1.flange_b", "gear.flange_a"});
+  p.Connect({"gear.flange_b", "J2.flange_a"});
+  p.Set("gear.ratio", 3.0);
+  p.Set("J1.J", 0.5);
+  p.Set("J2.J", 4.5);
+  p.Set("ref.f", 1.0);
+  p.Build({"J1.w", "J2.w", "speed.flange.tau"});
+  EXPECT_GE(p.schedule.stats.differentiations, 1);
+  run::RunOptions o;
+  o.stop = 1.0;
+  o.interval = 0.01;
+  o.rtol = 1e-8;
+  o.atol = 1e-10;
+  run::MemorySink sink;
+  const run::RunResult r = p.Run(o, sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto w1 = sink.Column("J1.w"), w2 = sink.Column("J2.w"), tau = sink.Column("speed.flange.tau");
+  const double om = 2 * M_PI;
+  for (size_t i = 0; i < w1.size(); ++i) {
+    const double t = sink.times()[i];
+    EXPECT_NEAR(w1[i], std::sin(om * t), 1e-8);
+    EXPECT_NEAR(w2[i], std::sin(om * t) / 3.0, 1e-8);
+    // Reflected inertia J1 + J2/ratio^2 = 0.5 + 0.5 = 1: the source supplies 1 * dw1/dt.
+    EXPECT_NEAR(tau[i], -om * std::cos(om * t), 1e-6) << t;
+  }
+}
+
+// A prescribed position drives a mass through a rigid connection to a second mass (index 3).
+TEST(Engine, PrescribedPositionDrivesRigidlyJoinedMasses) {
+  Pipeline p;
+  p.Add("ref", "signal.Sine");
+  p.Add("pos", "translational.Position", {{"exact", true}});
+  p.Add("m1", "translational.Mass");
+  p.Add("m2", "translational.Mass");
+  p.Connect({"ref.y", "pos.s_ref"});
+  p.Connect({"pos.flange", "m1.flange_a"});
+  p.Connect({"m1.flange_b", "m2.flange_a"});
+  p.Set("m1.m", 2.0);
+  p.Set("m2.m", 3.0);
+  p.Set("ref.amplitude", 0.1);
+  p.Set("ref.f", 0.5);
+  p.Build({"m2.s", "m2.v", "pos.flange.f"});
+  EXPECT_GE(p.schedule.stats.differentiations, 2);
+  run::RunOptions o;
+  o.stop = 2.0;
+  o.interval = 0.01;
+  o.rtol = 1e-8;
+  o.atol = 1e-10;
+  run::MemorySink sink;
+  const run::RunResult r = p.Run(o, sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto s = sink.Column("m2.s"), v = sink.Column("m2.v"), f = sink.Column("pos.flange.f");
+  const double om = M_PI;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const double t = sink.times()[i];
+    EXPECT_NEAR(s[i], 0.1 * std::sin(om * t), 1e-8);
+    EXPECT_NEAR(v[i], 0.1 * om * std::cos(om * t), 1e-7);
+    // The source accelerates 5 kg: force into the source = 5 * 0.1 om^2 sin(om t).
+    EXPECT_NEAR(f[i], 5 * 0.1 * om * om * std::sin(om * t), 1e-5) << t;
+  }
+}
+
+}  // namespace
+}  // namespace netdae::testing
