@@ -218,6 +218,19 @@ TEST(Cli, InitTraceReportsThePasses) {
   EXPECT_NE(r.out.find("fw.w = 314.159"), std::string::npos) << r.out;
 }
 
+TEST(Cli, PumpDrivesTheCylinderAtTheDisplacementSpeed) {
+  const std::string out = TempPath("pump_cylinder.csv");
+  CommandResult r = RunCommand("run " + Source("examples/pump_cylinder.json") + " -o " + out + " -q");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const Csv csv = ReadCsv(out);
+  const double q = 1.06e-5 * 200 * 0.1, A = 2e-3;
+  const double v = csv.Column("cyl.v").back(), p = csv.Column("cyl.p_A").back(), tau = csv.Column("pump.tau").back();
+  EXPECT_NEAR(v, q / A, 1e-4);
+  EXPECT_NEAR(p / ((5000 + 2000 * q / A) / A), 1.0, 1e-3);
+  // A lossless pump: shaft power equals hydraulic power.
+  EXPECT_NEAR(tau * 200 / (p * q), 1.0, 1e-6);
+}
+
 TEST(Cli, SetOverridesAParameter) {
   const std::string out = TempPath("stiff.csv");
   CommandResult r =
