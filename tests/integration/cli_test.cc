@@ -231,6 +231,13 @@ TEST(Cli, PumpDrivesTheCylinderAtTheDisplacementSpeed) {
   EXPECT_NEAR(tau * 200 / (p * q), 1.0, 1e-6);
 }
 
+TEST(Cli, WarnsAboutOutputsThatAreAliases) {
+  CommandResult r = RunCommand("check " + Source("tests/data/models/alias_outputs.json"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("netdae: warning: outputs 'J1.phi' and 'J2.phi' are aliases of one another"), std::string::npos)
+      << r.out;
+}
+
 TEST(Cli, SetOverridesAParameter) {
   const std::string out = TempPath("stiff.csv");
   CommandResult r =

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <map>
 
 #include "components/register_all.h"
 #include "solver/structure/sorter.h"
@@ -34,6 +35,22 @@ Session OpenSession(const Library& lib, const std::string& path, const netlist::
     throw e.WithLocation(Location{.file = path});
   }
   s.sort_seconds = Since(t0);
+  // Recorded outputs that the sorter found to be the same variable (up to scale and offset).
+  {
+    std::map<const sym::Node*, std::string> first;
+    for (const auto& name : s.loaded.outputs) {
+      const sym::Expr v = s.loaded.ctx->FindVariable(name);
+      if (v.IsBare()) continue;
+      const sym::Expr r = structure::Resolve(s.schedule.aliases, v.node());
+      std::vector<const sym::Node*> u;
+      sym::CollectUnknowns(r, u);
+      if (u.size() != 1) continue;
+      auto [it, fresh] = first.emplace(u[0], name);
+      if (!fresh)
+        s.loaded.warnings.push_back("outputs '" + it->second + "' and '" + name +
+                                    "' are aliases of one another (the same variable up to sign, scale or offset)");
+    }
+  }
   if (compile) {
     t0 = std::chrono::steady_clock::now();
     s.compiled = compile::CompiledModel::Compile(s.loaded.flat, s.schedule, s.loaded.outputs);
