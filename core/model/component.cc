@@ -216,10 +216,8 @@ const Port* Component::FindPort(std::string_view local) const {
 }
 
 Component* Component::FindChild(std::string_view local) const {
-  const std::string q = context_.Qualify(local);
-  for (const auto& c : children_)
-    if (c->instance() == q) return c.get();
-  return nullptr;
+  auto it = child_index_.find(context_.Qualify(local));
+  return it == child_index_.end() ? nullptr : it->second;
 }
 
 std::vector<std::string> Component::UnusedStructural() const {
@@ -236,6 +234,7 @@ Component& Component::AddChild(const Registry& registry, const std::string& loca
 }
 
 Component& Component::AdoptChild(std::unique_ptr<Component> child) {
+  child_index_.emplace(child->instance(), child.get());
   children_.push_back(std::move(child));
   return *children_.back();
 }

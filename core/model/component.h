@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <variant>
 #include <vector>
 
@@ -257,6 +258,8 @@ class Component {
   std::vector<DiscreteEquation> discrete_equations_;
   std::vector<ConnectionSpec> connections_;
   std::vector<std::unique_ptr<Component>> children_;
+  // Qualified instance name -> child, so resolving a port path costs O(1) per segment.
+  std::unordered_map<std::string, Component*> child_index_;
   std::map<std::string, bool> structural_used_;
 
  public:

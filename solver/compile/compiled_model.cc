@@ -100,6 +100,7 @@ class Compiler {
     // node computed for one is valid for all.
     EmitInitEquations();
     m_.work_size_ = next_;
+    EliminateDeadCode();
     StartValues();
     Sparsity();
   }
@@ -371,6 +372,53 @@ class Compiler {
     }
   }
 
+  // Slots an instruction reads (table ids in c are not slots).
+  static int Operands(const Instr& i, int out[3]) {
+    switch (i.op) {
+      case TOp::kIf:
+        out[0] = i.a;
+        out[1] = i.b;
+        out[2] = i.c;
+        return 3;
+      case TOp::kCopy: case TOp::kNeg: case TOp::kSin: case TOp::kCos: case TOp::kTan: case TOp::kAsin:
+      case TOp::kAcos: case TOp::kAtan: case TOp::kSinh: case TOp::kCosh: case TOp::kTanh: case TOp::kExp:
+      case TOp::kLog: case TOp::kLog10: case TOp::kSqrt: case TOp::kAbs: case TOp::kSign: case TOp::kFloor:
+      case TOp::kNot: case TOp::kTable1D: case TOp::kTable1DSlope:
+        out[0] = i.a;
+        return 1;
+      default:
+        out[0] = i.a;
+        out[1] = i.b;
+        return 2;
+    }
+  }
+
+  // Main-tape instructions no residual, zero crossing or event needs (e.g. absolute angles that
+  // only outputs read) move to the front of the post tape: residual evaluations skip them.
+  void EliminateDeadCode() {
+    std::vector<uint8_t> needed(m_.work_size_, 0);
+    for (int s : m_.residual_slot_) needed[s] = 1;
+    for (const auto& r : m_.relations_) needed[r.slot_a] = needed[r.slot_b] = 1;
+    for (const auto& w : m_.when_)
+      if (!w.sampled) needed[w.condition_slot] = 1;
+    for (const auto& [slot, value] : m_.discrete_eqs_) needed[value] = 1;
+    int ops[3];
+    for (const Instr& i : m_.event_tape_.code())
+      for (int k = Operands(i, ops); k-- > 0;) needed[ops[k]] = 1;
+    const auto& code = m_.main_.code();
+    std::vector<uint8_t> keep(code.size(), 0);
+    for (size_t j = code.size(); j-- > 0;) {
+      if (!needed[code[j].dst]) continue;
+      keep[j] = 1;
+      for (int k = Operands(code[j], ops); k-- > 0;) needed[ops[k]] = 1;
+    }
+    Tape main(tables_), post(tables_);
+    for (size_t j = 0; j < code.size(); ++j) (keep[j] ? main : post).Push(code[j]);
+    for (const Instr& i : m_.output_tape_.code()) post.Push(i);
+    m_.main_ = std::move(main);
+    m_.output_tape_ = std::move(post);
+  }
+
   void Sparsity() {
     // Column sets per slot over the main tape (inputs: y_i and y'_i are column i).
     std::vector<std::vector<int>> deps(m_.work_size_);
@@ -388,8 +436,20 @@ class Compiler {
     std::vector<const Instr*> code;
     for (const Instr& ins : m_.main_.code()) code.push_back(&ins);
     for (const Instr& ins : m_.output_tape_.code()) code.push_back(&ins);
+    // Column sets only for slots some residual or initial equation reads.
+    std::vector<uint8_t> want(m_.work_size_, 0);
+    for (int s : m_.residual_slot_) want[s] = 1;
+    for (const auto& ie : m_.init_equations_) want[ie.slot] = 1;
+    {
+      int ops[3];
+      for (size_t j = code.size(); j-- > 0;) {
+        if (!want[code[j]->dst]) continue;
+        for (int k = Operands(*code[j], ops); k-- > 0;) want[ops[k]] = 1;
+      }
+    }
     for (const Instr* insp : code) {
       const Instr& ins = *insp;
+      if (!want[ins.dst]) continue;
       std::vector<int>& d = deps[ins.dst];
       switch (ins.op) {
         case TOp::kLt:
