@@ -137,7 +137,13 @@ inline std::string RangeError(const std::string& type, const std::string& param,
   auto ctx = std::make_shared<sym::Context>();
   model::ComponentContext rc(*ctx, "", "model");
   testing::RootModel root(rc);
-  root.AddChild(Library(), "c", type, std::move(structural));
+  const model::Component& c = root.AddChild(Library(), "c", type, std::move(structural));
+  // Inputs must be driven for the model to flatten.
+  for (const auto& port : c.port_specs()) {
+    if (!model::IsInput(port.domain)) continue;
+    root.AddChild(Library(), "src_" + port.name, "signal.Constant");
+    root.Connect({"src_" + port.name + ".y", "c." + port.name});
+  }
   flatten::Overrides ov;
   ov.parameters["c." + param] = {sym::Expr(value), {}};
   const flatten::FlatSystem flat = flatten::Flatten(ctx, root, ov);
