@@ -651,10 +651,14 @@ int Instance::UpdateModes(double t, const double* y, const double* yp, const int
       case Op::kGe: v = a >= b; break;
       default: break;
     }
-    if (a == b && directions && directions[i] != 0) {
-      // Exactly at the crossing: the side it is moving to decides.
-      const bool rising = directions[i] > 0;
-      v = (rel[i].op == Op::kGt || rel[i].op == Op::kGe) ? rising : !rising;
+    if (a == b) {
+      if (directions && directions[i] != 0) {
+        // Exactly at the crossing: the side it is moving to decides.
+        const bool rising = directions[i] > 0;
+        v = (rel[i].op == Op::kGt || rel[i].op == Op::kGe) ? rising : !rising;
+      } else if (keep_ties_) {
+        continue;  // within an event, still exactly at the crossing: keep what the crossing decided
+      }
     }
     double& mode = work_[rel[i].mode_slot];
     if (mode != v) {

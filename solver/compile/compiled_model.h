@@ -155,6 +155,9 @@ class Instance final : public sim::DaeSystem {
   /// `directions` (may be null) are IDA's root directions: a crossing in that direction decides
   /// a relation whose operands are exactly equal.
   int UpdateModes(double t, const double* y, const double* yp, const int* directions);
+  /// Within an event iteration, a relation whose operands are exactly equal keeps its mode (the
+  /// crossing direction decided it); outside events it is evaluated as written.
+  void SetKeepTies(bool keep) { keep_ties_ = keep; }
   /// Copies every v into pre(v) (left limits, at the start of each event iteration).
   void UpdatePre(double t, const double* y, const double* yp);
   /// Remembers every when-condition's value without firing (after initialization).
@@ -190,6 +193,7 @@ class Instance final : public sim::DaeSystem {
   std::vector<double> init_tangents_;
   int init_colors_ = 0;
   std::vector<char> condition_pre_;
+  bool keep_ties_ = false;
 };
 
 }  // namespace netdae::compile

@@ -171,9 +171,20 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
   std::string event_error;
   auto handle_event = [&](double t, const std::vector<int>* roots, const std::vector<char>& due) -> bool {
     bool changed = false;
+    inst.SetKeepTies(roots != nullptr);
+    struct Reset {
+      compile::Instance& i;
+      ~Reset() { i.SetKeepTies(false); }
+    } reset{inst};
     for (int iter = 0;; ++iter) {
       inst.UpdatePre(t, y.data(), yp.data());
-      const int modes = inst.UpdateModes(t, y.data(), yp.data(), iter == 0 && roots ? roots->data() : nullptr);
+      int modes = inst.UpdateModes(t, y.data(), yp.data(), iter == 0 && roots ? roots->data() : nullptr);
+      // Relations settle before any when-clause looks at them.
+      for (int k = 0; k < options.max_event_iterations; ++k) {
+        const int more = inst.UpdateModes(t, y.data(), yp.data(), nullptr);
+        if (more == 0) break;
+        modes += more;
+      }
       bool reinit = false;
       const int fired = inst.FireWhenClauses(t, y.data(), yp.data(), iter == 0 ? due : std::vector<char>{}, &reinit);
       if (modes == 0 && fired == 0) break;
