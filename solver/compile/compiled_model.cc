@@ -597,13 +597,11 @@ void Instance::Load(double t, const double* y, const double* yp) {
 int Instance::Residual(double t, const double* y, const double* yp, double* r) {
   Load(t, y, yp);
   model_->main_.Run(work_.data());
+  // Non-finite entries are the integrator's to judge (IntegratorOptions::check_finite_residual),
+  // so the hot path only copies.
   const auto& rs = model_->residual_slot_;
-  bool finite = true;
-  for (int i = 0; i < model_->n_; ++i) {
-    r[i] = work_[rs[i]];
-    finite = finite && std::isfinite(r[i]);
-  }
-  return finite ? sim::kOk : sim::kRecoverable;
+  for (int i = 0; i < model_->n_; ++i) r[i] = work_[rs[i]];
+  return sim::kOk;
 }
 
 int Instance::Jacobian(double t, double cj, const double* y, const double* yp, double* values) {
@@ -748,27 +746,28 @@ int Instance::FireWhenClauses(double t, double* y, const double* yp, const std::
   for (const auto& [row, v] : states) y[row] = v;
   *reinit = !states.empty();
   // Discrete equations see the values from before this step too.
-  for (const auto& [slot, value] : m.discrete_eqs_) {
-    if (work_[slot] != work_[value]) ++fired;
+  return fired + ApplyDiscreteEquations();
+}
+
+int Instance::ApplyDiscreteEquations() {
+  // All values are read before any is written: a value may be another discrete variable's slot.
+  const auto& eqs = model_->discrete_eqs_;
+  std::vector<double> vals(eqs.size());
+  for (size_t i = 0; i < eqs.size(); ++i) vals[i] = work_[eqs[i].second];
+  int changed = 0;
+  for (size_t i = 0; i < eqs.size(); ++i) {
+    if (work_[eqs[i].first] != vals[i]) {
+      work_[eqs[i].first] = vals[i];
+      ++changed;
+    }
   }
-  std::vector<double> vals;
-  for (const auto& [slot, value] : m.discrete_eqs_) vals.push_back(work_[value]);
-  for (size_t i = 0; i < vals.size(); ++i) work_[m.discrete_eqs_[i].first] = vals[i];
-  return fired;
+  return changed;
 }
 
 int Instance::UpdateDiscrete(double t, const double* y, const double* yp) {
-  const CompiledModel& m = *model_;
   Load(t, y, yp);
-  m.main_.Run(work_.data());
-  int changed = 0;
-  std::vector<double> vals;
-  for (const auto& [slot, value] : m.discrete_eqs_) {
-    vals.push_back(work_[value]);
-    if (work_[slot] != work_[value]) ++changed;
-  }
-  for (size_t i = 0; i < vals.size(); ++i) work_[m.discrete_eqs_[i].first] = vals[i];
-  return changed;
+  model_->main_.Run(work_.data());
+  return ApplyDiscreteEquations();
 }
 
 std::vector<std::pair<double, double>> Instance::SampleTimes() const {

@@ -187,6 +187,7 @@ class Instance final : public sim::DaeSystem {
 
  private:
   void Load(double t, const double* y, const double* yp);
+  int ApplyDiscreteEquations();
   std::shared_ptr<const CompiledModel> model_;
   std::vector<double> work_;
   std::vector<double> tangents_;
