@@ -11,3 +11,10 @@ target_compile_definitions(netdae_tests PRIVATE
   NETDAE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 add_dependencies(netdae_tests netdae)
 gtest_discover_tests(netdae_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The ASV machine's experiments and their checks (models/asv/experiments.py, MODELS.md A5): six
+# walking cycles instead of eight, two discarded as start-up, so that the suite stays fast.
+add_test(NAME AsvExperiments.ChecksPass
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/models/asv/experiments.py --quick
+          --netdae $<TARGET_FILE:netdae> --out ${CMAKE_CURRENT_BINARY_DIR}/asv)
+set_tests_properties(AsvExperiments.ChecksPass PROPERTIES TIMEOUT 600)

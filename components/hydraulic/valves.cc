@@ -154,7 +154,7 @@ class Servovalve final : public HydraulicComponent {
     const auto& i = DeclarePort("i", Domain::kRealInput, "input current [A]");
     const auto& q_out = DeclarePort("q_L", Domain::kRealOutput, "load flow out of port_A (into port_B) [m^3/s]");
     const Expr y = DeclareVariable("y", "A", "spool position in current units", {.start = 0.0, .nominal = 1e-2});
-    const Expr yd = DeclareVariable("yd", "A/s", "spool velocity in current units", {.start = 0.0, .nominal = 1.0});
+    const Expr yd = DeclareVariable("yd", "A/s", "spool velocity in current units", {.start = 0.0, .nominal = 10.0});
     const Expr q_L = DeclareVariable("q", "m^3/s", "load flow", {.nominal = 1e-4});
     AddEquation(sym::der(y) == yd);
     AddEquation(sym::der(yd) == w_ns * w_ns * (Clamp(i.across, -i_max, i_max) - y) - 2.0 * zeta_s * w_ns * yd);

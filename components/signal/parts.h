@@ -19,5 +19,7 @@ void RegisterSignalLogic(model::Registry& registry);
 void RegisterSignalDiscrete(model::Registry& registry);
 /// Sequencer (sequencer.cc).
 void RegisterSignalSequencer(model::Registry& registry);
+/// LegGait (gait.cc).
+void RegisterSignalGait(model::Registry& registry);
 
 }  // namespace netdae::components

@@ -141,6 +141,7 @@ void RegisterSignal(model::Registry& r) {
   RegisterSignalLogic(r);
   RegisterSignalDiscrete(r);
   RegisterSignalSequencer(r);
+  RegisterSignalGait(r);
 }
 
 }  // namespace netdae::components

@@ -671,6 +671,13 @@ class Loader {
     };
     for (const auto& e : flat.equations) visit(e.eq.Lhs()), visit(e.eq.Rhs());
     for (const auto& e : flat.initial_equations) visit(e.eq.Lhs()), visit(e.eq.Rhs());
+    for (const auto& w : flat.when_clauses) {
+      if (w.sampled) visit(w.sample_start), visit(w.sample_interval);
+      else visit(w.condition);
+      for (const auto& [v, value] : w.assignments) visit(value);
+      for (const auto& [v, value] : w.reinits) visit(value);
+    }
+    for (const auto& d : flat.discrete_equations) visit(d.value);
     while (!visit_binding_.empty()) {
       const int i = visit_binding_.back();
       visit_binding_.pop_back();

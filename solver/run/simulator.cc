@@ -215,7 +215,8 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
   auto due_at = [&](double t) {
     std::vector<char> due(whens.size(), 0);
     for (size_t i = 0; i < whens.size(); ++i) {
-      if (whens[i].sampled && std::fabs(next_sample[i] - t) <= time_eps * 10) {
+      // Due: the tick is at t, or (a root located just past it) already behind t.
+      if (whens[i].sampled && next_sample[i] <= t + time_eps * 10) {
         due[i] = 1;
         ++tick[i];
         next_sample[i] = samples[i].first + static_cast<double>(tick[i]) * samples[i].second;
@@ -242,7 +243,8 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
       return fail("integration failed (" + a.flag_name + ": " + a.message + ")", a.t);
     }
     if (a.status == sim::AdvanceStatus::kRootFound) {
-      if (!handle_event(a.t, &a.roots, {})) return fail(event_error, a.t);
+      // A crossing located at (or just past) a sample tick is one event with the tick.
+      if (!handle_event(a.t, &a.roots, due_at(a.t))) return fail(event_error, a.t);
       t_stop = arm_stop();
       continue;
     }

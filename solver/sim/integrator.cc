@@ -56,6 +56,8 @@ struct Integrator::Impl {
   double t_last = 0.0;  // time of the last returned state
   double t_init = 0.0;  // time of the last IDAInit / IDAReInit
   bool stepped_since_init = false;
+  std::vector<double> error_share;   // see IntegratorStats::error_share
+  NVectorPtr scratch_e, scratch_w;
   // IDAReInit zeroes IDA's own counters, but the linear solver interface zeroes its Jacobian count
   // only when the next IDASolve or IDACalcIC starts; until then the old count must not be summed.
   bool solver_used_since_init = false;
@@ -272,6 +274,9 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
   };
   s.yy = make_vector();
   s.yp = make_vector();
+  s.scratch_e = MakeSerialVector(n, ctx);
+  s.scratch_w = MakeSerialVector(n, ctx);
+  s.error_share.assign(n, 0.0);
   std::copy(y0.begin(), y0.end(), NV_DATA_S(s.yy.get()));
   std::copy(yp0.begin(), yp0.end(), NV_DATA_S(s.yp.get()));
 
@@ -421,6 +426,12 @@ AdvanceResult Integrator::AdvanceTo(double tout, double* y, double* yp) {
   s.solver_used_since_init = true;
   const int flag = IDASolve(s.Mem(), tout, &tret, s.yy.get(), s.yp.get(), IDA_NORMAL);
   s.stepped_since_init = true;
+  if (flag >= 0 && IDAGetEstLocalErrors(s.Mem(), s.scratch_e.get()) == IDA_SUCCESS &&
+      IDAGetErrWeights(s.Mem(), s.scratch_w.get()) == IDA_SUCCESS) {
+    const double* e = NV_DATA_S(s.scratch_e.get());
+    const double* w = NV_DATA_S(s.scratch_w.get());
+    for (int i = 0; i < s.n; ++i) s.error_share[i] += std::fabs(e[i] * w[i]);
+  }
   result.flag = flag;
   result.flag_name = FlagName(flag);
   result.t = tret;
@@ -518,6 +529,7 @@ IntegratorStats Integrator::Stats() const {
   IDAGetCurrentStep(m, &st.current_step);
   IDAGetCurrentTime(m, &st.current_time);
   IDAGetActualInitStep(m, &st.actual_initial_step);
+  st.error_share = s.error_share;
   return st;
 }
 

@@ -76,6 +76,9 @@ struct IntegratorStats {
   double current_step = 0.0;  // size to be tried next
   double current_time = 0.0;  // IDA's internal time (ahead of the last output time)
   double actual_initial_step = 0.0;
+  /// Per unknown, the weighted local error estimate |e_i|*w_i of the last step, summed over the
+  /// returns of AdvanceTo: the unknowns with the largest shares are the ones limiting the step size.
+  std::vector<double> error_share;
 };
 
 /// What AdvanceTo did.

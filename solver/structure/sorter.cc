@@ -107,6 +107,17 @@ class Sorter {
  public:
   explicit Sorter(const flatten::FlatSystem& flat) : flat_(flat), idx_(*flat.ctx) {}
 
+  // A discrete variable is constant between events, so its time derivative in a differentiated
+  // equation is zero (an equation u = f_c*time - n, n a cycle counter, differentiates to der(u) = f_c).
+  Expr DropDiscreteDerivatives(const Expr& e) const {
+    std::vector<const Node*> u;
+    sym::CollectUnknowns(e, u);
+    std::unordered_map<const Node*, Expr> zero;
+    for (const Node* n : u)
+      if (n->op == Op::kDer && flat_.variables[BaseOf(n)->index].discrete) zero.emplace(n, Expr(0.0));
+    return zero.empty() ? e : sym::Substitute(e, zero);
+  }
+
   Schedule Run() {
     s_.ctx = flat_.ctx;
     s_.aliases = EliminateAliases(flat_);
@@ -131,7 +142,8 @@ class Sorter {
       const int f = reduced.derived_from[e];
       const sym::Equation& src = s_.equations[f].eq;
       sym::Context& ctx = *flat_.ctx;
-      const sym::Equation d{ctx.Lift(sym::TimeDerivative(src.Lhs())), ctx.Lift(sym::TimeDerivative(src.Rhs()))};
+      const sym::Equation d{ctx.Lift(DropDiscreteDerivatives(sym::TimeDerivative(src.Lhs()))),
+                            ctx.Lift(DropDiscreteDerivatives(sym::TimeDerivative(src.Rhs())))};
       s_.equations.push_back({d, s_.equations[f].flat_index, f, s_.equations[f].differentiations + 1});
     }
     s_.stats.differentiations = reduced.num_differentiations;

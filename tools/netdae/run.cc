@@ -1,6 +1,7 @@
 // tools/netdae/run.cc: `netdae run MODEL.json [-o OUT.csv|OUT.h5] [--stop T] [--set P=V]... [--stats]`.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -25,6 +26,25 @@ CLI::App* AddRun(CLI::App& app, RunArgs& args) {
 }
 
 namespace {
+
+// The unknowns whose local error estimates weighed most, summed over the output points: where a
+// model spends its steps (a stiff spring, a sharp friction law, a fast valve).
+void PrintStepLimiters(const std::vector<double>& share, const std::vector<std::string>& names) {
+  double total = 0.0;
+  for (double v : share) total += v;
+  if (!(total > 0) || share.size() != names.size()) return;
+  std::vector<size_t> order(share.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const size_t k = std::min<size_t>(5, order.size());
+  std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                    [&](size_t a, size_t b) { return share[a] > share[b]; });
+  std::cerr << "  step-size limiters (share of the weighted local error):";
+  for (size_t i = 0; i < k; ++i) {
+    std::cerr << (i ? ", " : " ") << names[order[i]] << " " << static_cast<int>(100.0 * share[order[i]] / total + 0.5)
+              << " %";
+  }
+  std::cerr << "\n";
+}
 
 // A progress line on standard error, only on a terminal and only once the run has taken a second.
 class Progress {
@@ -98,6 +118,7 @@ int RunRun(const RunArgs& args) {
               << r.integrate_seconds << " s\n";
     if (r.ok && r.integrate_seconds > 0)
       std::cerr << "  speed: " << (ro.stop - ro.start) / r.integrate_seconds << " simulated s per wall s\n";
+    PrintStepLimiters(st.error_share, s.compiled->unknown_names());
   }
   if (!r.ok) {
     PrintError(r.message);

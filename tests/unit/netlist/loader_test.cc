@@ -232,5 +232,13 @@ TEST(NetlistLoader, DocumentationExamplesLoad) {
   EXPECT_GE(n, 3);
 }
 
+// A parameter read only by a sample clock (samplePeriod, startTime) is used: no warning.
+TEST(NetlistLoader, ParametersOfSampleClocksAreUsed) {
+  const LoadedModel m = LoadModel(Fixture("good/sampled_period.json"), Library(), Units());
+  std::string all;
+  for (const auto& w : m.warnings) all += w + "\n";
+  EXPECT_TRUE(m.warnings.empty()) << all;
+}
+
 }  // namespace
 }  // namespace netdae::netlist
