@@ -101,6 +101,7 @@ class Compiler {
     EmitInitEquations();
     m_.work_size_ = next_;
     EliminateDeadCode();
+    SliceRootTape();
     StartValues();
     Sparsity();
   }
@@ -393,6 +394,25 @@ class Compiler {
     }
   }
 
+  // The zero-crossing functions read only the operands of the relations: IDA evaluates them after
+  // every step, and in a model whose events come from a gait or a clock that slice is a few
+  // instructions out of thousands.
+  void SliceRootTape() {
+    std::vector<uint8_t> needed(m_.work_size_, 0);
+    for (const auto& r : m_.relations_) needed[r.slot_a] = needed[r.slot_b] = 1;
+    const auto& code = m_.main_.code();
+    std::vector<uint8_t> keep(code.size(), 0);
+    int ops[3];
+    for (size_t j = code.size(); j-- > 0;) {
+      if (!needed[code[j].dst]) continue;
+      keep[j] = 1;
+      for (int k = Operands(code[j], ops); k-- > 0;) needed[ops[k]] = 1;
+    }
+    m_.roots_ = Tape(tables_);
+    for (size_t j = 0; j < code.size(); ++j)
+      if (keep[j]) m_.roots_.Push(code[j]);
+  }
+
   // Main-tape instructions no residual, zero crossing or event needs (e.g. absolute angles that
   // only outputs read) move to the front of the post tape: residual evaluations skip them.
   void EliminateDeadCode() {
@@ -590,6 +610,7 @@ Instance::Instance(std::shared_ptr<const CompiledModel> model, const std::vector
 void Instance::Load(double t, const double* y, const double* yp) {
   const CompiledModel& m = *model_;
   work_[m.time_slot_] = t;
+  if (m.n_ == 0) return;  // a purely algebraic model: y and yp may be null
   std::memcpy(work_.data() + m.y_begin_, y, sizeof(double) * m.n_);
   std::memcpy(work_.data() + m.yp_begin_, yp, sizeof(double) * m.n_);
 }
@@ -628,7 +649,7 @@ int Instance::Jacobian(double t, double cj, const double* y, const double* yp, d
 
 int Instance::Roots(double t, const double* y, const double* yp, double* g) {
   Load(t, y, yp);
-  model_->main_.Run(work_.data());
+  model_->roots_.Run(work_.data());
   const auto& rel = model_->relations_;
   for (size_t i = 0; i < rel.size(); ++i) g[i] = work_[rel[i].slot_a] - work_[rel[i].slot_b];
   return sim::kOk;

@@ -115,6 +115,7 @@ class CompiledModel {
   std::vector<int> pre_slots_, pre_source_slots_;  // pre(v) slot and the slot of v
   Tape const_tape_;  // parameter-only nodes, once per run
   Tape main_;        // assignments and residuals, every evaluation
+  Tape roots_;       // the slice of main_ that the zero-crossing functions read
   Tape output_tape_;  // outputs, pre() sources and initial equations, after the main tape
   Tape event_tape_;   // when-clause values, at events only
   std::vector<CompiledWhen> when_;

@@ -66,8 +66,15 @@ void Tape::Run(double* w) const {
       case TOp::kMul: r = a * w[i.b]; break;
       case TOp::kDiv: r = a / w[i.b]; break;
       case TOp::kPow: {
+        // The exponents of regularized roots and quadratic laws, without the general pow.
         const double b = w[i.b];
-        r = b == 2.0 ? a * a : std::pow(a, b);
+        if (b == 2.0) r = a * a;
+        else if (b == 0.5) r = std::sqrt(a);
+        else if (b == 0.25) r = std::sqrt(std::sqrt(a));
+        else if (b == -0.25) r = 1.0 / std::sqrt(std::sqrt(a));
+        else if (b == -0.5) r = 1.0 / std::sqrt(a);
+        else if (b == 1.5) r = a * std::sqrt(a);
+        else r = std::pow(a, b);
         break;
       }
       case TOp::kNeg: r = -a; break;
@@ -134,9 +141,13 @@ void Tape::RunTangents(const double* w, double* dw, int k) const {
         break;
       }
       case TOp::kPow: {
-        const double b = w[i.b];
-        fa = b * std::pow(a, b - 1.0);
-        fb = a > 0.0 ? w[i.dst] * std::log(a) : 0.0;
+        const double b = w[i.b], r = w[i.dst];
+        fa = a != 0.0 && std::isfinite(r) ? b * r / a : b * std::pow(a, b - 1.0);
+        // A constant exponent (the usual case) has no tangent: no log needed.
+        bool constant_exponent = true;
+        for (int j = 0; j < k && constant_exponent; ++j) constant_exponent = db[j] == 0.0;
+        if (constant_exponent) break;
+        fb = a > 0.0 ? r * std::log(a) : 0.0;
         binary = true;
         break;
       }
