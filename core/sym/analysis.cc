@@ -317,6 +317,49 @@ Expr Substitute(const Expr& e, const std::unordered_map<const Node*, Expr>& map)
   return SubstituteImpl(e, map, false);
 }
 
+Expr Substituter::operator()(const Expr& e) {
+  if (e.IsBare()) return e;
+  if (auto hit = memo_.find(e.node()); hit != memo_.end()) return hit->second;
+  // Post-order over the nodes not yet in the memo.
+  std::vector<std::pair<const Node*, int>> stack{{e.node(), 0}};
+  std::vector<Expr> args;
+  while (!stack.empty()) {
+    auto& [n, next] = stack.back();
+    if (next == 0) {
+      if (auto it = map_.find(n); it != map_.end()) {
+        memo_.emplace(n, it->second);
+        stack.pop_back();
+        continue;
+      }
+    }
+    if (next < n->nargs) {
+      const Node* c = n->args[next++];
+      if (!memo_.count(c)) stack.emplace_back(c, 0);
+      continue;
+    }
+    const Node* node = n;
+    stack.pop_back();
+    if (node->nargs == 0) {
+      memo_.emplace(node, Expr(node));
+      continue;
+    }
+    bool changed = false;
+    args.clear();
+    for (int i = 0; i < node->nargs; ++i) {
+      const Expr& c = memo_.at(node->args[i]);
+      changed |= c.node() != node->args[i];
+      args.push_back(c);
+    }
+    Expr out;
+    if (!changed) out = Expr(node);
+    else if (node->op == Op::kDer) out = der(args[0]);
+    else if (node->op == Op::kPre) out = PreOf(args[0]);
+    else out = Make(node->op, args, node->index);
+    memo_.emplace(node, out);
+  }
+  return memo_.at(e.node());
+}
+
 bool Depends(const Expr& e, const Expr& v) {
   if (e.IsBare()) return false;
   std::vector<const Node*> u;

@@ -114,7 +114,7 @@ bool IsBoolean(Op op) { return IsRelation(op) || op == Op::kAnd || op == Op::kOr
 
 // ---- Context ----------------------------------------------------------------------------------
 
-Context::Context() { table_.reserve(1024); }
+Context::Context() { table_.resize(1024); }
 
 bool Context::Key::operator==(const Key& o) const {
   return op == o.op && index == o.index && std::bit_cast<uint64_t>(value) == std::bit_cast<uint64_t>(o.value) &&
@@ -131,6 +131,12 @@ size_t Context::KeyHash::operator()(const Key& k) const {
   mix(static_cast<uint64_t>(static_cast<uint32_t>(k.index)));
   mix(std::bit_cast<uint64_t>(k.value));
   for (const Node* p : k.a) mix(reinterpret_cast<uintptr_t>(p));
+  // Final avalanche (MurmurHash3's fmix64): the intern table probes on the low bits.
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
   return static_cast<size_t>(h);
 }
 
@@ -139,9 +145,17 @@ const Node* Context::Intern(Op op, int32_t index, double value, const Node* a0, 
   if (value == 0.0) value = 0.0;  // -0.0 and 0.0 are one constant
   // NaNs differ in sign and payload bits (0/0 gives -nan on x86, log(-1) may not); one NaN constant.
   if (std::isnan(value)) value = std::numeric_limits<double>::quiet_NaN();
-  Key key{op, index, value, {a0, a1, a2}};
-  auto it = table_.find(key);
-  if (it != table_.end()) return it->second;
+  const Key key{op, index, value, {a0, a1, a2}};
+  const uint64_t h = KeyHash{}(key);
+  const size_t mask = table_.size() - 1;
+  size_t at = static_cast<size_t>(h) & mask;
+  for (; table_[at].node != nullptr; at = (at + 1) & mask) {
+    const Node* c = table_[at].node;
+    if (table_[at].hash == h && c->op == op && c->index == index &&
+        std::bit_cast<uint64_t>(c->value) == std::bit_cast<uint64_t>(value) && c->args[0] == a0 &&
+        c->args[1] == a1 && c->args[2] == a2)
+      return c;
+  }
   Node n{};
   n.op = op;
   n.nargs = static_cast<uint8_t>(Arity(op));
@@ -154,8 +168,21 @@ const Node* Context::Intern(Op op, int32_t index, double value, const Node* a0, 
   n.ctx = this;
   nodes_.push_back(n);
   const Node* p = &nodes_.back();
-  table_.emplace(key, p);
+  table_[at] = {h, p};
+  if (2 * ++table_used_ > table_.size()) Grow();
   return p;
+}
+
+void Context::Grow() {
+  std::vector<Slot> old(table_.size() * 2);
+  old.swap(table_);
+  const size_t mask = table_.size() - 1;
+  for (const Slot& s : old) {
+    if (s.node == nullptr) continue;
+    size_t at = static_cast<size_t>(s.hash) & mask;
+    while (table_[at].node != nullptr) at = (at + 1) & mask;
+    table_[at] = s;
+  }
 }
 
 const Node* Context::Lift(const Expr& e) {

@@ -209,8 +209,18 @@ class Context {
   struct KeyHash {
     size_t operator()(const Key& k) const;
   };
+  // The intern table: open addressing with linear probing over (hash, node) slots, a power of two
+  // in size and at most half full. A node's fields are its key, so no key is stored twice; a lookup
+  // touches one or two adjacent slots instead of a bucket list (flattening a 10^5-node chain does
+  // tens of millions of lookups).
+  struct Slot {
+    uint64_t hash = 0;
+    const Node* node = nullptr;
+  };
+  void Grow();
   std::deque<Node> nodes_;
-  std::unordered_map<Key, const Node*, KeyHash> table_;
+  std::vector<Slot> table_;
+  size_t table_used_ = 0;
   std::vector<std::string> var_names_, param_names_;
   std::vector<const Node*> var_nodes_, param_nodes_;
   std::unordered_map<std::string, int> var_index_, param_index_;
@@ -289,6 +299,18 @@ Expr TimeDerivative(const Expr& e);
 
 /// Replaces leaves/nodes by other expressions (keys by node pointer).
 Expr Substitute(const Expr& e, const std::unordered_map<const Node*, Expr>& map);
+
+/// Substitute over many expressions with one memo: a subexpression shared by several equations
+/// (a connection's variables, a parameter product) is rebuilt once. `map` must outlive it.
+class Substituter {
+ public:
+  explicit Substituter(const std::unordered_map<const Node*, Expr>& map) : map_(map) {}
+  Expr operator()(const Expr& e);
+
+ private:
+  const std::unordered_map<const Node*, Expr>& map_;
+  std::unordered_map<const Node*, Expr> memo_;
+};
 
 /// True if `v` (a kVar or kDer node) occurs in `e`.
 bool Depends(const Expr& e, const Expr& v);

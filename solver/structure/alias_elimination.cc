@@ -2,6 +2,8 @@
 // relation x = scale * parent + offset. Each accepted equation eliminates one class root.
 #include "solver/structure/alias_elimination.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <unordered_set>
 
 namespace netdae::structure {
@@ -12,9 +14,24 @@ using sym::Expr;
 using sym::Node;
 using sym::Op;
 
-// True if `e` contains no variables (only constants and parameters): constant in time.
-bool ParameterOnly(const Expr& e) {
-  if (e.IsBare()) return true;
+// True if `e` contains no variables (only constants and parameters): constant in time. Memoized
+// by node id: Decompose asks it of every subexpression of every equation.
+class ParameterOnlyCache {
+ public:
+  bool operator()(const Expr& e) {
+    if (e.IsBare()) return true;
+    const uint32_t id = e.node()->id;
+    if (id >= known_.size()) known_.resize(std::max<size_t>(id + 1, 2 * known_.size()), -1);
+    if (known_[id] < 0) known_[id] = Compute(e) ? 1 : 0;
+    return known_[id] == 1;
+  }
+
+ private:
+  static bool Compute(const Expr& e);
+  std::vector<int8_t> known_;
+};
+
+bool ParameterOnlyCache::Compute(const Expr& e) {
   std::vector<const Node*> u;
   sym::CollectUnknowns(e, u);
   if (!u.empty()) return false;
@@ -38,9 +55,9 @@ struct AffineForm {
 };
 
 // Decomposes small affine residuals in at most two variables; false for anything else.
-bool Decompose(const Expr& e, const Expr& factor, AffineForm& out, int depth) {
+bool Decompose(const Expr& e, const Expr& factor, AffineForm& out, int depth, ParameterOnlyCache& parameter_only) {
   if (depth > 12) return false;
-  if (ParameterOnly(e)) {
+  if (parameter_only(e)) {
     out.constant = out.constant + factor * e;
     return true;
   }
@@ -56,16 +73,16 @@ bool Decompose(const Expr& e, const Expr& factor, AffineForm& out, int depth) {
       out.terms.emplace_back(e.node(), factor);
       return true;
     }
-    case Op::kAdd: return Decompose(e.arg(0), factor, out, depth + 1) && Decompose(e.arg(1), factor, out, depth + 1);
+    case Op::kAdd: return Decompose(e.arg(0), factor, out, depth + 1, parameter_only) && Decompose(e.arg(1), factor, out, depth + 1, parameter_only);
     case Op::kSub:
-      return Decompose(e.arg(0), factor, out, depth + 1) && Decompose(e.arg(1), -factor, out, depth + 1);
-    case Op::kNeg: return Decompose(e.arg(0), -factor, out, depth + 1);
+      return Decompose(e.arg(0), factor, out, depth + 1, parameter_only) && Decompose(e.arg(1), -factor, out, depth + 1, parameter_only);
+    case Op::kNeg: return Decompose(e.arg(0), -factor, out, depth + 1, parameter_only);
     case Op::kMul:
-      if (ParameterOnly(e.arg(0))) return Decompose(e.arg(1), factor * e.arg(0), out, depth + 1);
-      if (ParameterOnly(e.arg(1))) return Decompose(e.arg(0), factor * e.arg(1), out, depth + 1);
+      if (parameter_only(e.arg(0))) return Decompose(e.arg(1), factor * e.arg(0), out, depth + 1, parameter_only);
+      if (parameter_only(e.arg(1))) return Decompose(e.arg(0), factor * e.arg(1), out, depth + 1, parameter_only);
       return false;
     case Op::kDiv:
-      if (ParameterOnly(e.arg(1))) return Decompose(e.arg(0), factor / e.arg(1), out, depth + 1);
+      if (parameter_only(e.arg(1))) return Decompose(e.arg(0), factor / e.arg(1), out, depth + 1, parameter_only);
       return false;
     default: return false;
   }
@@ -179,9 +196,10 @@ AliasResult EliminateAliases(const flatten::FlatSystem& flat) {
   const std::vector<int> score = KeepScores(flat);
   AliasSets sets(flat, score);
   std::vector<char> absorbed(flat.equations.size(), 0);
+  ParameterOnlyCache parameter_only;
   for (size_t i = 0; i < flat.equations.size(); ++i) {
     AffineForm f;
-    if (!Decompose(flat.equations[i].eq.Residual(), Expr(1.0), f, 0)) continue;
+    if (!Decompose(flat.equations[i].eq.Residual(), Expr(1.0), f, 0, parameter_only)) continue;
     if (sets.Absorb(f)) {
       absorbed[i] = 1;
       ++out.removed_equations;
@@ -192,6 +210,7 @@ AliasResult EliminateAliases(const flatten::FlatSystem& flat) {
     out.aliases.emplace(v, r);
     out.substitution.emplace(v, r.root ? r.scale * Expr(r.root) + r.offset : r.offset);
   }
+  sym::Substituter substitute(out.substitution);
   for (size_t i = 0; i < flat.equations.size(); ++i) {
     if (absorbed[i]) continue;
     const sym::Equation& eq = flat.equations[i].eq;
@@ -200,8 +219,8 @@ AliasResult EliminateAliases(const flatten::FlatSystem& flat) {
       out.equations.push_back(eq);
       continue;
     }
-    const Expr l = sym::Substitute(eq.Lhs(), out.substitution);
-    const Expr r = sym::Substitute(eq.Rhs(), out.substitution);
+    const Expr l = substitute(eq.Lhs());
+    const Expr r = substitute(eq.Rhs());
     sym::Context& ctx = *flat.ctx;
     out.equations.push_back(sym::Equation{ctx.Lift(l), ctx.Lift(r)});
   }

@@ -163,8 +163,10 @@ class Sorter {
     // The final system on the true (symbolic) incidence, states known.
     std::vector<std::vector<int>> final_rows;
     final_rows.reserve(s_.equations.size());
-    for (const auto& e : s_.equations) {
-      std::vector<int> r = UnknownsOf(e.eq, idx_, flat_);
+    for (size_t k = 0; k < s_.equations.size(); ++k) {
+      // The incidence of the original equations is already known; only the differentiated ones
+      // Pantelides added need collecting.
+      std::vector<int> r = k < rows.size() ? std::move(rows[k]) : UnknownsOf(s_.equations[k].eq, idx_, flat_);
       r.erase(std::remove_if(r.begin(), r.end(), [&](int v) { return IsState(v); }), r.end());
       final_rows.push_back(std::move(r));
     }
@@ -344,8 +346,12 @@ class Sorter {
     if (eqs.size() == 1) {
       const Node* v = idx_.nodes()[vars[0]];
       const sym::Equation& eq = s_.equations[eqs[0]].eq;
-      if (Solvable(eq, v)) {
-        Assign(eqs[0], v, sym::SolveFor(eq, Expr(v)).value);
+      // Solvable(eq, v) and SolveFor in one pass: the coefficient must be free of unknowns.
+      const sym::SolveResult r = sym::SolveFor(eq, Expr(v));
+      std::vector<const Node*> in_coefficient;
+      if (r.ok) sym::CollectUnknowns(r.coefficient, in_coefficient);
+      if (r.ok && in_coefficient.empty()) {
+        Assign(eqs[0], v, r.value);
         s_.blocks.push_back(std::move(info));
         return;
       }
