@@ -147,7 +147,7 @@ class Speed final : public Component {
       "Forced movement of a flange by a reference speed signal (exact: index reduction; else filtered).";
   static constexpr std::string_view kEquations =
       "phi = flange.phi; w = der(phi); exact: w = w_ref; not exact: a = der(w), a = (w_ref - w)*w_crit, "
-      "w_crit = 2*pi*f_crit";
+      "w_crit = 2*pi*f_crit, initially w = w_ref";
   static constexpr std::string_view kSource = "Modelica.Mechanics.Rotational.Sources.Speed";
   explicit Speed(ComponentContext& ctx) : Component(ctx) {
     const bool exact = GetBool("exact", false, "true: follow w_ref exactly (its derivative is needed)");
@@ -165,6 +165,8 @@ class Speed final : public Component {
       const Expr a = DeclareVariable("a", "rad/s^2", "angular acceleration of the flange");
       AddEquation(a == sym::der(w));
       AddEquation(a == (w_ref.across - w) * (2 * M_PI * f_crit));
+      // MSL: initial equation if not exact then w = w_ref (the filter starts settled).
+      AddInitialEquation(w == w_ref.across);
     }
   }
 };
@@ -231,6 +233,7 @@ void RegisterRotational(model::Registry& r) {
   r.Add<Speed>();
   r.Add<Position>();
   r.Add<ConstantSpeed>();
+  RegisterRotationalBacklash(r);
   RegisterRotationalGears(r);
   RegisterRotationalLoads(r);
   RegisterRotationalSensors(r);

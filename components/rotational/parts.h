@@ -6,6 +6,8 @@
 
 namespace netdae::components {
 
+/// ElastoBacklash (backlash.cc).
+void RegisterRotationalBacklash(model::Registry& registry);
 /// IdealGear, LossyGear, IdealPlanetary, BeltPulley (gears.cc).
 void RegisterRotationalGears(model::Registry& registry);
 /// Flywheel, QuadraticSpeedDependentTorque, ParasiticLoad (loads.cc).

@@ -238,6 +238,7 @@ void RegisterTranslational(model::Registry& r) {
   r.Add<ConstantForce>();
   r.Add<Position>();
   r.Add<Speed>();
+  RegisterTranslationalFriction(r);
   RegisterTranslationalSensors(r);
 }
 

@@ -6,6 +6,8 @@
 
 namespace netdae::components {
 
+/// SupportFriction and Brake with stick/slip modes (friction.cc).
+void RegisterTranslationalFriction(model::Registry& registry);
 /// Position, speed, acceleration, force, power and relative sensors (sensors.cc).
 void RegisterTranslationalSensors(model::Registry& registry);
 
