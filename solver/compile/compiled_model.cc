@@ -604,6 +604,7 @@ Instance::Instance(std::shared_ptr<const CompiledModel> model, const std::vector
   for (const auto& d : m.discrete_) work_[d.slot] = d.start;
   for (size_t i = 0; i < m.pre_slots_.size(); ++i) work_[m.pre_slots_[i]] = m.pre_start_[i];
   condition_pre_.assign(m.when_.size(), 0);
+  root_offset_.assign(m.relations_.size(), 0.0);
   tangents_.assign(static_cast<size_t>(m.work_size_) * m.n_colors_, 0.0);
 }
 
@@ -651,8 +652,57 @@ int Instance::Roots(double t, const double* y, const double* yp, double* g) {
   Load(t, y, yp);
   model_->roots_.Run(work_.data());
   const auto& rel = model_->relations_;
-  for (size_t i = 0; i < rel.size(); ++i) g[i] = work_[rel[i].slot_a] - work_[rel[i].slot_b];
+  for (size_t i = 0; i < rel.size(); ++i) g[i] = work_[rel[i].slot_a] - work_[rel[i].slot_b] + root_offset_[i];
   return sim::kOk;
+}
+
+namespace {
+
+// A relation's value as written.
+double RelationValue(Op op, double a, double b) {
+  switch (op) {
+    case Op::kLt: return a < b;
+    case Op::kLe: return a <= b;
+    case Op::kGt: return a > b;
+    case Op::kGe: return a >= b;
+    default: return 0.0;
+  }
+}
+
+// Whether the relation's value is true on the side a - b > 0.
+bool TrueAbove(Op op) { return op == Op::kGt || op == Op::kGe; }
+
+}  // namespace
+
+int Instance::ModeMismatches(double t, const double* y, const double* yp, int* dir) {
+  Load(t, y, yp);
+  model_->roots_.Run(work_.data());
+  const auto& rel = model_->relations_;
+  int count = 0;
+  for (size_t i = 0; i < rel.size(); ++i) {
+    const double v = RelationValue(rel[i].op, work_[rel[i].slot_a], work_[rel[i].slot_b]);
+    dir[i] = 0;
+    if (v == work_[rel[i].mode_slot]) continue;
+    dir[i] = (v != 0.0) == TrueAbove(rel[i].op) ? 1 : -1;
+    ++count;
+  }
+  return count;
+}
+
+int Instance::OffsetTiedRoots(double t, const double* y, const double* yp) {
+  Load(t, y, yp);
+  model_->roots_.Run(work_.data());
+  const auto& rel = model_->relations_;
+  int tied = 0;
+  for (size_t i = 0; i < rel.size(); ++i) {
+    const double a = work_[rel[i].slot_a], b = work_[rel[i].slot_b];
+    root_offset_[i] = 0.0;
+    if (a != b) continue;
+    const bool above = (work_[rel[i].mode_slot] != 0.0) == TrueAbove(rel[i].op);
+    root_offset_[i] = (above ? 1e-12 : -1e-12) * std::max(1.0, std::fabs(a));
+    ++tied;
+  }
+  return tied;
 }
 
 int Instance::UpdateModes(double t, const double* y, const double* yp, const int* directions) {
@@ -662,19 +712,12 @@ int Instance::UpdateModes(double t, const double* y, const double* yp, const int
   const auto& rel = model_->relations_;
   for (size_t i = 0; i < rel.size(); ++i) {
     const double a = work_[rel[i].slot_a], b = work_[rel[i].slot_b];
-    double v = 0.0;
-    switch (rel[i].op) {
-      case Op::kLt: v = a < b; break;
-      case Op::kLe: v = a <= b; break;
-      case Op::kGt: v = a > b; break;
-      case Op::kGe: v = a >= b; break;
-      default: break;
-    }
+    double v = RelationValue(rel[i].op, a, b);
     if (a == b) {
       if (directions && directions[i] != 0) {
         // Exactly at the crossing: the side it is moving to decides.
         const bool rising = directions[i] > 0;
-        v = (rel[i].op == Op::kGt || rel[i].op == Op::kGe) ? rising : !rising;
+        v = TrueAbove(rel[i].op) ? rising : !rising;
       } else if (keep_ties_) {
         continue;  // within an event, still exactly at the crossing: keep what the crossing decided
       }

@@ -156,6 +156,18 @@ class Instance final : public sim::DaeSystem {
   /// `directions` (may be null) are IDA's root directions: a crossing in that direction decides
   /// a relation whose operands are exactly equal.
   int UpdateModes(double t, const double* y, const double* yp, const int* directions);
+  /// Compares every relation's value at (t, y, yp), as written, with its mode (the value it holds
+  /// since the last event); returns how many differ. dir (size NumRoots()) gets 0 where they agree,
+  /// else the direction the zero-crossing function a - b moved to give the new value (+1 rising,
+  /// -1 falling), as IDA would report it. Runs only the zero-crossing slice of the tape.
+  int ModeMismatches(double t, const double* y, const double* yp, int* dir);
+  /// IDA ignores a zero-crossing function that is exactly zero where it (re)starts until it moves
+  /// away, and then takes the side it moved to as the old one: a relation sitting exactly at its
+  /// crossing would never change. So the root function of each relation whose operands are exactly
+  /// equal at (t, y, yp) is shifted a little to the side its mode stands for (by 1e-12 max(1, |a|)),
+  /// and crosses as soon as the operands part the other way; the others are unshifted. Call at every
+  /// (re)start of the integrator. Returns how many relations are tied.
+  int OffsetTiedRoots(double t, const double* y, const double* yp);
   /// Within an event iteration, a relation whose operands are exactly equal keeps its mode (the
   /// crossing direction decided it); outside events it is evaluated as written.
   void SetKeepTies(bool keep) { keep_ties_ = keep; }
@@ -195,6 +207,7 @@ class Instance final : public sim::DaeSystem {
   std::vector<double> init_tangents_;
   int init_colors_ = 0;
   std::vector<char> condition_pre_;
+  std::vector<double> root_offset_;  // per relation, added to a - b (OffsetTiedRoots)
   bool keep_ties_ = false;
 };
 

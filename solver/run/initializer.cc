@@ -513,15 +513,45 @@ InitReport Initialize(compile::Instance& inst, const InitOptions& options) {
   return rep;
 }
 
+InitReport InitializeModes(compile::Instance& inst, const InitOptions& options, int max_event_iterations) {
+  const CompiledModel& m = inst.model();
+  const double t0 = options.t0;
+  inst.SetInitial(true);
+  std::vector<double> y = m.start(), yp(m.Size(), 0.0);
+  // Modes and discrete variables at the start values: the discrete equations hold at
+  // initialization too, so their start values are only the pre() values they read.
+  for (int k = 0; k <= max_event_iterations; ++k)
+    if (inst.UpdateModes(t0, y.data(), yp.data(), nullptr) + inst.UpdateDiscrete(t0, y.data(), yp.data()) == 0) break;
+  InitReport all;
+  for (int iter = 0;; ++iter) {
+    InitReport rep = Initialize(inst, options);
+    if (iter > 0)
+      for (auto& p : rep.passes) p.name = "re-initialization " + std::to_string(iter) + ": " + p.name;
+    all.passes.insert(all.passes.end(), rep.passes.begin(), rep.passes.end());
+    all.warnings = rep.warnings;
+    all.y = rep.y;
+    all.yp = rep.yp;
+    all.failure = rep.failure;
+    all.ok = rep.ok;
+    if (!rep.ok) return all;
+    const int modes = inst.UpdateModes(t0, all.y.data(), all.yp.data(), nullptr);
+    const int discrete = inst.UpdateDiscrete(t0, all.y.data(), all.yp.data());
+    if (modes == 0 && discrete == 0) return all;
+    if (iter >= max_event_iterations) {
+      all.ok = false;
+      all.failure = "the modes and discrete variables did not settle after " + std::to_string(iter + 1) +
+                    " initializations (each solution changes a relation or a discrete equation)\n";
+      return all;
+    }
+  }
+}
+
 InitReport Initialize(std::shared_ptr<const compile::CompiledModel> model, const std::vector<double>& params,
                       const RunOptions& run_options) {
   compile::Instance inst(std::move(model), params);
-  inst.SetInitial(true);
-  inst.UpdateModes(run_options.start, inst.model().start().data(), std::vector<double>(inst.model().Size()).data(),
-                   nullptr);
   InitOptions o;
   o.t0 = run_options.start;
-  return Initialize(inst, o);
+  return InitializeModes(inst, o, run_options.max_event_iterations);
 }
 
 }  // namespace netdae::run

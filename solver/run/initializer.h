@@ -44,7 +44,15 @@ struct InitOptions {
 /// Initializes `inst` (its modes as they are) at t0 from the model's start values.
 InitReport Initialize(compile::Instance& inst, const InitOptions& options);
 
-/// Initializes a fresh instance with the given parameters.
+/// Initializes `inst` at t0 with initial() true, the way a simulation starts: the relations and the
+/// discrete equations are first settled at the start values (the initial system of a Modelica model
+/// includes its discrete equations, so a mode machine such as a clutch's starts in the mode its
+/// equations give, not in its start value), then the initial system is solved, and modes and
+/// discrete equations are re-evaluated at the solution until none changes. Every solve's passes are
+/// in the report, the later ones named "re-initialization N: ...".
+InitReport InitializeModes(compile::Instance& inst, const InitOptions& options, int max_event_iterations);
+
+/// Initializes a fresh instance with the given parameters (InitializeModes).
 InitReport Initialize(std::shared_ptr<const compile::CompiledModel> model, const std::vector<double>& params,
                       const RunOptions& run_options);
 

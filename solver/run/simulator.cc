@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 namespace netdae::run {
@@ -36,6 +37,80 @@ std::string WorstEquations(compile::Instance& inst, double t, const std::vector<
   }
   return os.str();
 }
+
+// Stands in for IDA when the sorted model has no unknowns (everything is explicit in time and the
+// discrete state): advancing is evaluating, and a crossing is where a relation's value as written
+// first disagrees with the mode it holds. Each step ends at tout, the stop time or max_step; where
+// some relation disagrees at its end, bisection on time finds the earliest disagreement, and the
+// step ends there as a root (at the first instant past the crossing, as IDA reports one). A
+// relation that crosses twice within one step goes unseen, as it would in an IDA step.
+class AlgebraicStepper {
+ public:
+  AlgebraicStepper(compile::Instance& inst, double t0, double max_step)
+      : inst_(inst), t_(t0), max_step_(max_step), dir_(inst.NumRoots()) {}
+
+  sim::AdvanceResult AdvanceTo(double tout) {
+    sim::AdvanceResult r;
+    // Like IDA_NORMAL with a stop time: tout is reached first when it is not beyond the stop time,
+    // and a stop time already reached is reported by the next call.
+    if (stop_set_ && t_ >= stop_) return Stop(r);
+    const bool to_stop = stop_set_ && stop_ < tout;
+    const double target = to_stop ? stop_ : tout;
+    double lo = t_;
+    while (lo < target) {
+      double hi = max_step_ > 0 ? std::min(target, lo + max_step_) : target;
+      if (hi <= lo) hi = target;
+      if (inst_.ModeMismatches(hi, nullptr, nullptr, dir_.data()) > 0) {
+        // Invariant: no disagreement at lo (or only one settled by a tie at lo), one at hi.
+        const double tol = 1e-14 * std::max(1.0, std::fabs(hi));
+        for (int k = 0; k < 200 && hi - lo > tol; ++k) {
+          const double mid = lo + 0.5 * (hi - lo);
+          if (mid <= lo || mid >= hi) break;
+          if (inst_.ModeMismatches(mid, nullptr, nullptr, dir_.data()) > 0) hi = mid;
+          else lo = mid;
+        }
+        inst_.ModeMismatches(hi, nullptr, nullptr, dir_.data());
+        t_ = hi;
+        r.status = sim::AdvanceStatus::kRootFound;
+        r.t = hi;
+        r.roots = dir_;
+        r.flag_name = "root";
+        return r;
+      }
+      lo = hi;
+    }
+    t_ = target;
+    if (to_stop) return Stop(r);
+    r.status = sim::AdvanceStatus::kReachedTout;
+    r.t = tout;
+    r.flag_name = "tout";
+    return r;
+  }
+
+  void SetStopTime(double t) {
+    stop_ = t;
+    stop_set_ = true;
+  }
+  // After an event at t (the state is where the last root left it).
+  void Restart(double t) { t_ = t; }
+
+ private:
+  sim::AdvanceResult Stop(sim::AdvanceResult& r) {
+    t_ = stop_;
+    stop_set_ = false;
+    r.status = sim::AdvanceStatus::kReachedStopTime;
+    r.t = stop_;
+    r.flag_name = "stop time";
+    return r;
+  }
+
+  compile::Instance& inst_;
+  double t_;
+  double max_step_;
+  double stop_ = 0.0;
+  bool stop_set_ = false;
+  std::vector<int> dir_;
+};
 
 }  // namespace
 
@@ -80,7 +155,6 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
 
   const std::vector<double> times = OutputTimes(options);
   const double t0 = options.start;
-  const double tout1 = times.size() > 1 ? times[1] : options.stop;
 
   sink.Begin(model->outputs());
   std::vector<double> out(model->outputs().size());
@@ -99,13 +173,12 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
     return res;
   };
 
-  // Initialization: modes from the start values, then the initial system, until the modes settle.
-  inst.SetInitial(true);
-  inst.UpdateModes(t0, y.data(), yp.data(), nullptr);
+  // Initialization: modes and discrete equations from the start values, then the initial system,
+  // until the modes settle.
   InitOptions init_options;
   init_options.t0 = t0;
-  for (int iter = 0;; ++iter) {
-    InitReport rep = Initialize(inst, init_options);
+  {
+    InitReport rep = InitializeModes(inst, init_options, options.max_event_iterations);
     y = rep.y;
     yp = rep.yp;
     if (!rep.ok) {
@@ -116,36 +189,24 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
       return res;
     }
     res.init_warnings = rep.warnings;
-    const int modes = inst.UpdateModes(t0, y.data(), yp.data(), nullptr);
-    const int discrete = inst.UpdateDiscrete(t0, y.data(), yp.data());
-    if (modes == 0 && discrete == 0) break;
-    if (iter >= options.max_event_iterations) return fail("initial event iteration did not settle", t0);
   }
-  (void)tout1;
-  if (n == 0) {
-    // Nothing to integrate (a purely algebraic model): evaluate at the output times, with the
-    // relations and discrete equations settled at each.
-    inst.SetInitial(false);
-    for (double t : times) {
-      for (int iter = 0; iter < options.max_event_iterations; ++iter) {
-        const int c = inst.UpdateModes(t, y.data(), yp.data(), nullptr) + inst.UpdateDiscrete(t, y.data(), yp.data());
-        if (c == 0) break;
-      }
-      emit(t);
-      if (options.progress) options.progress(t);
-    }
-    res.ok = true;
-    res.t_end = options.stop;
-    res.init_seconds = Seconds(t_begin, std::chrono::steady_clock::now());
-    sink.End(true, "");
-    return res;
-  }
-  sim::Integrator ida(inst, t0, y, yp, id, io);
+  // A model with unknowns left goes to IDA; one without (everything explicit in time and the
+  // discrete state) to a stepper that only evaluates, with the same event handling.
+  std::optional<sim::Integrator> ida;
+  AlgebraicStepper algebraic(inst, t0, options.max_step);
+  if (n > 0) ida.emplace(inst, t0, y, yp, id, io);
   inst.UpdatePre(t0, y.data(), yp.data());
   inst.ArmWhenClauses(t0, y.data(), yp.data());
   inst.SetInitial(false);
+  inst.OffsetTiedRoots(t0, y.data(), yp.data());
   const auto t_init = std::chrono::steady_clock::now();
   res.init_seconds = Seconds(t_begin, t_init);
+  auto advance = [&](double tout) { return ida ? ida->AdvanceTo(tout, y.data(), yp.data()) : algebraic.AdvanceTo(tout); };
+  auto set_stop_time = [&](double t) {
+    if (ida) ida->SetStopTime(t);
+    else algebraic.SetStopTime(t);
+  };
+  auto stats = [&]() { return ida ? ida->Stats() : sim::IntegratorStats{}; };
 
   // Sampled clauses: the next tick of each, hit exactly through IDA's stop time.
   const std::vector<std::pair<double, double>> samples = inst.SampleTimes();
@@ -163,7 +224,7 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
   auto arm_stop = [&]() {
     double t_next = options.stop;
     for (double ts : next_sample) t_next = std::min(t_next, ts);
-    ida.SetStopTime(t_next);
+    set_stop_time(t_next);
     return t_next;
   };
   // Event iteration at time t: modes, when-clauses and sampled ticks until nothing changes, then a
@@ -198,15 +259,20 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
                       (which.empty() ? "" : " (chattering crossing " + which + ")");
         return false;
       }
-      ida.Reinit(t, y, yp);
+      if (!ida) continue;
+      ida->Reinit(t, y, yp);
       const double tnext = std::min(options.stop, t + 1e-6 * std::max(1.0, std::fabs(t)) + 1e-10);
-      const sim::CalcIcResult ic = ida.CalcIC(tnext > t ? tnext : t + 1e-10, y.data(), yp.data());
+      const sim::CalcIcResult ic = ida->CalcIC(tnext > t ? tnext : t + 1e-10, y.data(), yp.data());
       if (!ic.ok) {
         event_error = "re-initialization after an event failed (" + ic.flag_name + ": " + ic.message + ")";
         return false;
       }
     }
     if (changed) {
+      // The integrator restarts here: relations exactly at their crossing get a shifted root
+      // function, so that IDA sees them leave.
+      inst.OffsetTiedRoots(t, y.data(), yp.data());
+      algebraic.Restart(t);
       ++res.events;
       res.event_times.push_back(t);
     }
@@ -233,13 +299,15 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
   }
   emit(t0);
   double t_stop = arm_stop();
-  size_t k = 1;
+  // The start is always a row; explicit output times need not begin there.
+  size_t k = 0;
+  while (k < times.size() && times[k] <= t0 + time_eps) ++k;
   while (k < times.size()) {
     const double tout = times[k];
-    const sim::AdvanceResult a = ida.AdvanceTo(tout, y.data(), yp.data());
+    const sim::AdvanceResult a = advance(tout);
     if (options.progress) options.progress(a.t);
     if (a.status == sim::AdvanceStatus::kFailed) {
-      res.stats = ida.Stats();
+      res.stats = stats();
       return fail("integration failed (" + a.flag_name + ": " + a.message + ")", a.t);
     }
     if (a.status == sim::AdvanceStatus::kRootFound) {
@@ -265,7 +333,7 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
   }
   res.ok = true;
   res.t_end = options.stop;
-  res.stats = ida.Stats();
+  res.stats = stats();
   res.integrate_seconds = Seconds(t_init, std::chrono::steady_clock::now());
   sink.End(true, "");
   return res;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "tests/integration/pipeline_util.h"
 
@@ -304,6 +305,168 @@ TEST(Engine, PrescribedPositionDrivesRigidlyJoinedMasses) {
     // The source accelerates 5 kg: force into the source = 5 * 0.1 om^2 sin(om t).
     EXPECT_NEAR(f[i], 5 * 0.1 * om * om * std::sin(om * t), 1e-5) << t;
   }
+}
+
+}  // namespace
+}  // namespace netdae::testing
+
+namespace netdae::testing {
+namespace {
+
+// Runs a model built by `build`, once as it is and once with an unrelated integrator state added
+// (so that IDA integrates it), recording `outputs`.
+struct WithAndWithoutState {
+  run::MemorySink alone, with_state;
+  run::RunResult r_alone, r_state;
+  int states_alone = -1;
+  WithAndWithoutState(const std::function<void(Pipeline&)>& build, const std::vector<std::string>& outputs,
+                      const run::RunOptions& o) {
+    Pipeline a;
+    build(a);
+    a.Build(outputs);
+    states_alone = a.compiled->Size();
+    r_alone = a.Run(o, alone);
+    Pipeline b;
+    build(b);
+    b.Add("extra_one", "signal.Constant");
+    b.Add("extra_state", "signal.Integrator");
+    b.Connect({"extra_one.y", "extra_state.u"});
+    b.Build(outputs);
+    r_state = b.Run(o, with_state);
+  }
+  // Both runs gave the same rows.
+  void ExpectSameRows(double tol) const {
+    ASSERT_EQ(alone.times().size(), with_state.times().size());
+    for (size_t i = 0; i < alone.times().size(); ++i) {
+      EXPECT_NEAR(alone.times()[i], with_state.times()[i], 1e-12);
+      for (size_t j = 0; j < alone.rows()[i].size(); ++j)
+        EXPECT_NEAR(alone.rows()[i][j], with_state.rows()[i][j], tol)
+            << alone.outputs()[j].name << " at t = " << alone.times()[i];
+    }
+  }
+};
+
+// signal.LegGait alone has no state: u = f_c*time + phase - n, and the when-clause
+// f_c*time + phase - n >= 1 counts the cycles.
+TEST(Engine, ModelWithoutStatesFiresWhenClausesWhereTheirConditionsCross) {
+  run::RunOptions o;
+  o.stop = 9.0;
+  o.interval = 0.05;
+  WithAndWithoutState runs(
+      [](Pipeline& p) {
+        p.Add("gait", "signal.LegGait");
+        p.Set("gait.phase", 0.3);
+      },
+      {"gait.u", "gait.cycles"}, o);
+  ASSERT_EQ(runs.states_alone, 0);
+  ASSERT_TRUE(runs.r_alone.ok) << runs.r_alone.message;
+  ASSERT_TRUE(runs.r_state.ok) << runs.r_state.message;
+  const auto u = runs.alone.Column("gait.u"), cycles = runs.alone.Column("gait.cycles");
+  const auto& t = runs.alone.times();
+  const double f_c = 1.097 * 0.5 / 1.646;
+  for (size_t i = 0; i < t.size(); ++i) {
+    const double raw = f_c * t[i] + 0.3;
+    EXPECT_GE(u[i], 0.0) << t[i];
+    EXPECT_LT(u[i], 1.0) << t[i];
+    EXPECT_EQ(cycles[i], std::floor(raw)) << t[i];
+    EXPECT_NEAR(u[i], raw - std::floor(raw), 1e-12) << t[i];
+  }
+  EXPECT_EQ(cycles.back(), 3.0);
+  // The wraps are events at (k - phase)/f_c.
+  for (int k = 1; k <= 3; ++k) {
+    const double expected = (k - 0.3) / f_c;
+    double nearest = HUGE_VAL;
+    for (double te : runs.r_alone.event_times)
+      if (std::fabs(te - expected) < std::fabs(nearest - expected)) nearest = te;
+    EXPECT_NEAR(nearest, expected, 1e-9) << "wrap " << k;
+  }
+  runs.ExpectSameRows(1e-9);
+}
+
+// A sampler on a sine has no state either; its clock ticks every 0.1 s.
+TEST(Engine, ModelWithoutStatesFiresSampledClausesAtTheirTicks) {
+  run::RunOptions o;
+  o.stop = 1.0;
+  o.interval = 0.025;
+  WithAndWithoutState runs(
+      [](Pipeline& p) {
+        p.Add("sine", "signal.Sine");
+        p.Add("sampler", "signal.Sampler");
+        p.Connect({"sine.y", "sampler.u"});
+      },
+      {"sine.y", "sampler.y"}, o);
+  ASSERT_EQ(runs.states_alone, 0);
+  ASSERT_TRUE(runs.r_alone.ok) << runs.r_alone.message;
+  ASSERT_TRUE(runs.r_state.ok) << runs.r_state.message;
+  const auto y = runs.alone.Column("sampler.y");
+  const auto& t = runs.alone.times();
+  for (size_t i = 0; i < t.size(); ++i) {
+    // Away from the ticks y holds sin(2 pi t_k) of the last tick t_k (at a tick the row is the
+    // left limit).
+    if (std::fabs(t[i] / 0.1 - std::round(t[i] / 0.1)) < 1e-6) continue;
+    const double last_tick = std::floor(t[i] / 0.1) * 0.1;
+    EXPECT_NEAR(y[i], std::sin(2 * M_PI * last_tick), 1e-12) << t[i];
+  }
+  EXPECT_EQ(runs.r_alone.events, runs.r_state.events);
+  runs.ExpectSameRows(1e-12);
+}
+
+// An integrator starting at 0 drives u > 0: the operands are equal at the start, where IDA masks
+// the root function; the output must become 1 just after t = 0 and still follow the later
+// crossings. y = sin(2 pi t)/(2 pi): positive on (0, 0.5) and (1, 1.5), negative on (0.5, 1).
+TEST(Engine, RelationWithEqualOperandsAtTheStartSwitchesJustAfterIt) {
+  Pipeline p;
+  p.Add("cos", "signal.Sine");
+  p.Add("integral", "signal.Integrator");
+  p.Add("positive", "signal.GreaterThreshold");
+  p.Connect({"cos.y", "integral.u"});
+  p.Connect({"integral.y", "positive.u"});
+  p.Set("cos.phase", M_PI / 2);
+  p.Build({"integral.y", "positive.y"});
+  run::RunOptions o;
+  o.stop = 1.5;
+  o.interval = 0.05;
+  o.rtol = 1e-9;
+  o.atol = 1e-12;
+  run::MemorySink sink;
+  const run::RunResult r = p.Run(o, sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto y = sink.Column("positive.y");
+  const auto& t = sink.times();
+  EXPECT_EQ(y[0], 0.0);  // at t = 0 itself u > 0 is false
+  for (size_t i = 1; i < t.size(); ++i) {
+    const double phase = std::fmod(t[i], 1.0);
+    if (std::fabs(phase - 0.5) < 1e-6 || phase < 1e-6 || phase > 1 - 1e-6) continue;
+    EXPECT_EQ(y[i], phase < 0.5 ? 1.0 : 0.0) << t[i];
+  }
+  ASSERT_GE(r.event_times.size(), 3u);
+  EXPECT_LT(r.event_times[0], 1e-6);
+  EXPECT_NEAR(r.event_times[1], 0.5, 1e-6);
+  EXPECT_NEAR(r.event_times[2], 1.0, 1e-6);
+}
+
+// The same with a ramp from 0 (no state of its own), with and without a state for IDA.
+TEST(Engine, RelationOnARampFromItsThresholdSwitchesJustAfterTheStart) {
+  run::RunOptions o;
+  o.stop = 0.5;
+  o.interval = 0.1;
+  WithAndWithoutState runs(
+      [](Pipeline& p) {
+        p.Add("ramp", "signal.Ramp");
+        p.Add("positive", "signal.GreaterThreshold");
+        p.Connect({"ramp.y", "positive.u"});
+      },
+      {"ramp.y", "positive.y"}, o);
+  ASSERT_TRUE(runs.r_alone.ok) << runs.r_alone.message;
+  ASSERT_TRUE(runs.r_state.ok) << runs.r_state.message;
+  for (const run::MemorySink* s : {&runs.alone, &runs.with_state}) {
+    const auto y = s->Column("positive.y");
+    EXPECT_EQ(y[0], 0.0);
+    for (size_t i = 1; i < y.size(); ++i) EXPECT_EQ(y[i], 1.0) << s->times()[i];
+  }
+  ASSERT_EQ(runs.r_state.event_times.size(), 1u);
+  EXPECT_LT(runs.r_state.event_times[0], 1e-6);
+  runs.ExpectSameRows(1e-12);
 }
 
 }  // namespace

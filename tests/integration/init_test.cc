@@ -7,6 +7,7 @@
 #include "core/flatten/parameters.h"
 #include "solver/run/initializer.h"
 #include "tests/integration/pipeline_util.h"
+#include "tools/netdae/session.h"
 
 namespace netdae::testing {
 namespace {
@@ -79,6 +80,97 @@ TEST(Init, FixedStartGivesTheInitialAcceleration) {
   ASSERT_TRUE(rep.ok) << rep.Format();
   // J = 1: dw/dt = T - d*w = 20 - 4 = 16.
   EXPECT_NEAR(rep.yp[m.Row("J.w")], 16.0, 1e-9);
+}
+
+// A netlist from tests/data/models/, loaded, sorted and compiled.
+struct NetlistModel {
+  cli::Session s;
+  explicit NetlistModel(const std::string& name) {
+    static const cli::Library lib = cli::Library::Load();
+    s = cli::OpenSession(lib, std::string(NETDAE_SOURCE_DIR) + "/tests/data/models/" + name, {}, true);
+  }
+  int Row(const std::string& unknown) const {
+    const auto& names = s.compiled->unknown_names();
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == unknown) return static_cast<int>(i);
+    ADD_FAILURE() << "no unknown " << unknown;
+    return 0;
+  }
+  run::RunOptions Options() const { return cli::RunOptionsOf(s.loaded.experiment); }
+};
+
+// Engine -> crank -> engaged clutch -> gear (2) -> shaft -> load, crank.w = 800 and load.w = 400
+// fixed: consistent with the gear, so the clutch starts stuck. Its discrete variables start at
+// mode = 3 (unknown) and locked = false; initialized with those values the clutch equations are
+// the sliding ones, in which the path variable sa appears nowhere the fixed starts leave free, and
+// the Newton matrix was singular (KIN_LSETUP_FAIL). The discrete equations hold at initialization:
+// evaluated first, they give locked = true.
+TEST(Init, EngagedClutchWithConsistentFixedSpeedsStartsStuck) {
+  NetlistModel m("engaged_clutch.json");
+  const run::InitReport rep = run::Initialize(m.s.compiled, m.s.loaded.parameter_values, m.Options());
+  ASSERT_TRUE(rep.ok) << rep.Format();
+  ASSERT_FALSE(rep.passes.empty());
+  EXPECT_EQ(rep.passes[0].name, "full");
+  EXPECT_TRUE(rep.passes[0].converged) << rep.Format();
+  EXPECT_NEAR(rep.y[m.Row("crank.w")], 800.0, 1e-9);
+  EXPECT_NEAR(rep.y[m.Row("load.w")], 400.0, 1e-9);
+  EXPECT_NEAR(rep.y[m.Row("clutch.w_rel")], 0.0, 1e-9);
+  EXPECT_NEAR(rep.yp[m.Row("clutch.w_rel")], 0.0, 1e-9);  // stuck: a_rel = 0
+  // The clutch torque (sa when stuck) is the shaft's, here 0 (no twist, no relative speed), so the
+  // engine's 40 N*m all accelerate the crank: 40/0.02.
+  EXPECT_NEAR(rep.y[m.Row("clutch.sa")], 0.0, 1e-6);
+  EXPECT_NEAR(rep.yp[m.Row("crank.w")], 2000.0, 1e-6);
+  EXPECT_NEAR(rep.yp[m.Row("load.w")], 0.0, 1e-6);
+
+  // It stays stuck (the torque stays below its 200 N*m capacity): crank and load turn together.
+  run::MemorySink sink;
+  const run::RunResult r = run::Simulate(m.s.compiled, m.s.loaded.parameter_values, m.Options(), sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto w_rel = sink.Column("clutch.w_rel"), tau = sink.Column("clutch.tau"), shaft = sink.Column("shaft.tau");
+  const auto mode = sink.Column("clutch.mode");
+  for (size_t i = 0; i < w_rel.size(); ++i) {
+    EXPECT_NEAR(w_rel[i], 0.0, 1e-9) << sink.times()[i];
+    EXPECT_EQ(mode[i], 0.0) << sink.times()[i];
+    EXPECT_LT(std::fabs(tau[i]), 200.0);
+    // Through the massless gear (ratio 2) the shaft carries twice the clutch torque.
+    EXPECT_NEAR(2.0 * tau[i], shaft[i], 1e-6 * (1 + std::fabs(shaft[i]))) << sink.times()[i];
+  }
+}
+
+// The full KINSOL solve fails where Dynasty's passes succeed: der(x) is implicit
+// (der(x) + der(x)^3 = 2) and the initial equation x*der(x) = 6 fixes x only once der(x) is
+// known. From the guess der(x) = 0 the whole system's Newton matrix has a zero column for x; pass 1
+// solves for der(x) = 1 alone, and pass 2 then finds x = 6.
+TEST(Init, DynastyPassesSucceedWhereTheFullSolveFails) {
+  NetlistModel m("implicit_derivative_init.json");
+  const run::InitReport rep = run::Initialize(m.s.compiled, m.s.loaded.parameter_values, m.Options());
+  ASSERT_TRUE(rep.ok) << rep.Format();
+  ASSERT_EQ(rep.passes.size(), 5u) << rep.Format();
+  EXPECT_EQ(rep.passes[0].name, "full");
+  EXPECT_FALSE(rep.passes[0].converged);
+  EXPECT_EQ(rep.passes[0].flag, "KIN_LSETUP_FAIL");
+  EXPECT_EQ(rep.passes[1].name, "pass 1 (equations with only derivative unknowns)");
+  EXPECT_TRUE(rep.passes[1].converged);
+  EXPECT_EQ(rep.passes[1].unknowns, std::vector<std::string>{"der(e.x)"});
+  EXPECT_EQ(rep.passes[2].name, "pass 2 (+ equations with derivative and integrated unknowns)");
+  EXPECT_TRUE(rep.passes[2].converged);
+  EXPECT_TRUE(rep.passes[4].converged);
+  EXPECT_NEAR(rep.y[m.Row("e.x")], 6.0, 1e-9);
+  EXPECT_NEAR(rep.yp[m.Row("e.x")], 1.0, 1e-9);
+  // The --trace text says so, pass by pass.
+  const std::string trace = rep.Format();
+  EXPECT_NE(trace.find("initialization full: 2 equations, 2 unknowns"), std::string::npos) << trace;
+  EXPECT_NE(trace.find("(not converged: KIN_LSETUP_FAIL)"), std::string::npos) << trace;
+  EXPECT_NE(trace.find("initialization pass 1 (equations with only derivative unknowns): 1 equations, 1 unknowns"),
+            std::string::npos)
+      << trace;
+  EXPECT_EQ(trace.find("homotopy"), std::string::npos) << trace;
+  EXPECT_EQ(trace.find("initialization failed"), std::string::npos) << trace;
+  // And the run goes on from there: x = 6 + t.
+  run::MemorySink sink;
+  const run::RunResult r = run::Simulate(m.s.compiled, m.s.loaded.parameter_values, m.Options(), sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_NEAR(sink.Column("e.x").back(), 7.0, 1e-6);
 }
 
 }  // namespace
