@@ -317,9 +317,19 @@ Expr Substitute(const Expr& e, const std::unordered_map<const Node*, Expr>& map)
   return SubstituteImpl(e, map, false);
 }
 
+void Substituter::Remember(const Node* n, const Expr& e) {
+  if (n->id >= done_.size()) {
+    const size_t size = std::max<size_t>(n->id + 1, 2 * done_.size());
+    done_.resize(size, 0);
+    memo_.resize(size);
+  }
+  done_[n->id] = 1;
+  memo_[n->id] = e;
+}
+
 Expr Substituter::operator()(const Expr& e) {
   if (e.IsBare()) return e;
-  if (auto hit = memo_.find(e.node()); hit != memo_.end()) return hit->second;
+  if (Known(e.node())) return memo_[e.node()->id];
   // Post-order over the nodes not yet in the memo.
   std::vector<std::pair<const Node*, int>> stack{{e.node(), 0}};
   std::vector<Expr> args;
@@ -327,26 +337,26 @@ Expr Substituter::operator()(const Expr& e) {
     auto& [n, next] = stack.back();
     if (next == 0) {
       if (auto it = map_.find(n); it != map_.end()) {
-        memo_.emplace(n, it->second);
+        Remember(n, it->second);
         stack.pop_back();
         continue;
       }
     }
     if (next < n->nargs) {
       const Node* c = n->args[next++];
-      if (!memo_.count(c)) stack.emplace_back(c, 0);
+      if (!Known(c)) stack.emplace_back(c, 0);
       continue;
     }
     const Node* node = n;
     stack.pop_back();
     if (node->nargs == 0) {
-      memo_.emplace(node, Expr(node));
+      Remember(node, Expr(node));
       continue;
     }
     bool changed = false;
     args.clear();
     for (int i = 0; i < node->nargs; ++i) {
-      const Expr& c = memo_.at(node->args[i]);
+      const Expr& c = memo_[node->args[i]->id];
       changed |= c.node() != node->args[i];
       args.push_back(c);
     }
@@ -355,9 +365,9 @@ Expr Substituter::operator()(const Expr& e) {
     else if (node->op == Op::kDer) out = der(args[0]);
     else if (node->op == Op::kPre) out = PreOf(args[0]);
     else out = Make(node->op, args, node->index);
-    memo_.emplace(node, out);
+    Remember(node, out);
   }
-  return memo_.at(e.node());
+  return memo_[e.node()->id];
 }
 
 bool Depends(const Expr& e, const Expr& v) {
@@ -369,11 +379,38 @@ bool Depends(const Expr& e, const Expr& v) {
   return false;
 }
 
+namespace {
+
+// A visited set for one traversal: a flat array searched linearly while small (an equation has a
+// few dozen nodes), a hash set beyond that. Traversals of single equations run millions of times
+// in the sorter, and a hash set per call made them allocation-bound.
+class SeenSet {
+ public:
+  bool Insert(const Node* n) {
+    if (big_.empty()) {
+      for (const Node* m : small_)
+        if (m == n) return false;
+      if (small_.size() < 48) {
+        small_.push_back(n);
+        return true;
+      }
+      big_.insert(small_.begin(), small_.end());
+    }
+    return big_.insert(n).second;
+  }
+
+ private:
+  std::vector<const Node*> small_;
+  std::unordered_set<const Node*> big_;
+};
+
+}  // namespace
+
 void CollectUnknowns(const Expr& e, std::vector<const Node*>& out) {
   if (e.IsBare()) return;
-  std::unordered_set<const Node*> seen;
+  SeenSet seen;
   std::vector<const Node*> stack{e.node()};
-  seen.insert(e.node());
+  seen.Insert(e.node());
   while (!stack.empty()) {
     const Node* n = stack.back();
     stack.pop_back();
@@ -383,7 +420,7 @@ void CollectUnknowns(const Expr& e, std::vector<const Node*>& out) {
     }
     if (n->op == Op::kPre) continue;
     for (int i = 0; i < n->nargs; ++i)
-      if (seen.insert(n->args[i]).second) stack.push_back(n->args[i]);
+      if (seen.Insert(n->args[i])) stack.push_back(n->args[i]);
   }
 }
 
@@ -467,8 +504,100 @@ SolveResult LinearCoefficient(const Expr& f, const Expr& v) {
   return r;
 }
 
+namespace {
+
+// f = a*v + b by one recursive pass for the shapes equations usually have (sums, differences,
+// negations, products and quotients by factors free of v); false for anything else, which the
+// general path (IsAffine, Differentiate, Substitute) then handles.
+bool SplitLinear(const Expr& f, const Node* v, Expr& a, Expr& b, int depth) {
+  if (depth > 24) return false;
+  if (f.IsBare()) {
+    a = 0.0;
+    b = f;
+    return true;
+  }
+  const Node* n = f.node();
+  if (n == v) {
+    a = 1.0;
+    b = 0.0;
+    return true;
+  }
+  switch (n->op) {
+    case Op::kConst: case Op::kParam: case Op::kTime: case Op::kVar: case Op::kDer: case Op::kPre:
+      if (n->op == Op::kDer && n->args[0] == v) return false;  // der(v) is not free of v's meaning
+      a = 0.0;
+      b = f;
+      return true;
+    case Op::kAdd: case Op::kSub: {
+      Expr a0, b0, a1, b1;
+      if (!SplitLinear(Expr(n->args[0]), v, a0, b0, depth + 1) || !SplitLinear(Expr(n->args[1]), v, a1, b1, depth + 1))
+        return false;
+      if (n->op == Op::kAdd) {
+        a = a0 + a1;
+        b = b0 + b1;
+      } else {
+        a = a0 - a1;
+        b = b0 - b1;
+      }
+      return true;
+    }
+    case Op::kNeg: {
+      Expr a0, b0;
+      if (!SplitLinear(Expr(n->args[0]), v, a0, b0, depth + 1)) return false;
+      a = -a0;
+      b = -b0;
+      return true;
+    }
+    case Op::kMul: case Op::kDiv: {
+      Expr a0, b0, a1, b1;
+      if (!SplitLinear(Expr(n->args[0]), v, a0, b0, depth + 1) || !SplitLinear(Expr(n->args[1]), v, a1, b1, depth + 1))
+        return false;
+      if (n->op == Op::kMul) {
+        if (a0.IsConstant(0.0)) {  // factor * (a1 v + b1)
+          a = b0 * a1;
+          b = b0 * b1;
+          return true;
+        }
+        if (a1.IsConstant(0.0)) {
+          a = a0 * b1;
+          b = b0 * b1;
+          return true;
+        }
+        return false;
+      }
+      if (!a1.IsConstant(0.0)) return false;  // v in a divisor
+      a = a0 / b1;
+      b = b0 / b1;
+      return true;
+    }
+    default: {
+      // Any other operation: fine if v does not occur below it.
+      std::vector<const Node*> u;
+      CollectUnknowns(f, u);
+      for (const Node* x : u)
+        if (x == v) return false;
+      a = 0.0;
+      b = f;
+      return true;
+    }
+  }
+}
+
+}  // namespace
+
 SolveResult SolveFor(const Equation& eq, const Expr& v) {
   const Expr f = eq.Residual();
+  {
+    Expr a, b;
+    if (!v.IsBare() && SplitLinear(f, v.node(), a, b, 0) && !a.IsConstant(0.0)) {
+      // a free of v by construction (it is built from factors free of v).
+      SolveResult fast;
+      fast.ok = true;
+      fast.coefficient = a;
+      fast.value = (-b) / a;
+      return fast;
+    }
+  }
   SolveResult r = LinearCoefficient(f, v);
   if (!r.ok) return r;
   std::unordered_map<const Node*, Expr> zero{{v.node(), Expr(0.0)}};

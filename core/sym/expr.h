@@ -308,8 +308,11 @@ class Substituter {
   Expr operator()(const Expr& e);
 
  private:
+  bool Known(const Node* n) const { return n->id < done_.size() && done_[n->id]; }
+  void Remember(const Node* n, const Expr& e);
   const std::unordered_map<const Node*, Expr>& map_;
-  std::unordered_map<const Node*, Expr> memo_;
+  std::vector<Expr> memo_;     // by node id, valid where done_
+  std::vector<uint8_t> done_;
 };
 
 /// True if `v` (a kVar or kDer node) occurs in `e`.

@@ -90,18 +90,26 @@ bool Decompose(const Expr& e, const Expr& factor, AffineForm& out, int depth, Pa
 
 class AliasSets {
  public:
-  AliasSets(const flatten::FlatSystem& flat, const std::vector<int>& score) : flat_(flat), score_(score) {}
+  AliasSets(const flatten::FlatSystem& flat, const std::vector<int>& score)
+      : flat_(flat), score_(score), link_(flat.variables.size()), linked_(flat.variables.size(), 0) {}
 
   // Root, scale and offset of x (x = scale * root + offset), with path compression.
   AliasOf Find(const Node* x) {
-    auto it = link_.find(x);
-    if (it == link_.end()) return {x, Expr(1.0), Expr(0.0)};
-    AliasOf l = it->second;
-    if (l.root == nullptr) return l;
+    const int i = x->index;
+    if (!linked_[i]) return {x, Expr(1.0), Expr(0.0)};
+    AliasOf l = link_[i];
+    if (l.root == nullptr || !linked_[l.root->index]) return l;
     AliasOf up = Find(l.root);
     AliasOf composed{up.root, l.scale * up.scale, l.scale * up.offset + l.offset};
-    link_[x] = composed;
+    link_[i] = composed;
     return composed;
+  }
+
+  void Link(const Node* x, AliasOf to) {
+    const int i = x->index;
+    if (!linked_[i]) order_.push_back(x);
+    linked_[i] = 1;
+    link_[i] = std::move(to);
   }
 
   // Tries to use a*x (+ b*y) + c = 0 to eliminate one class root. False: keep the equation.
@@ -131,7 +139,7 @@ class AliasSets {
     if (roots.size() == 1) {
       // coef * root + constant = 0: the root is fixed to a parameter expression.
       if (!SafeCoefficient(roots[0].coef)) return false;
-      link_[roots[0].root] = {nullptr, Expr(0.0), (-constant) / roots[0].coef};
+      Link(roots[0].root, {nullptr, Expr(0.0), (-constant) / roots[0].coef});
       return true;
     }
     if (roots.size() != 2) return false;
@@ -142,11 +150,12 @@ class AliasSets {
     const Term& gone = roots[e];
     const Term& kept = roots[1 - e];
     // gone = -(kept.coef * kept + constant) / gone.coef
-    link_[gone.root] = {kept.root, (-kept.coef) / gone.coef, (-constant) / gone.coef};
+    Link(gone.root, {kept.root, (-kept.coef) / gone.coef, (-constant) / gone.coef});
     return true;
   }
 
-  const std::unordered_map<const Node*, AliasOf>& links() const { return link_; }
+  /// The eliminated variables, in the order they were linked.
+  const std::vector<const Node*>& linked() const { return order_; }
 
  private:
   // Only a nonzero constant is divided by, so no parameter value can make an alias singular.
@@ -155,21 +164,26 @@ class AliasSets {
 
   const flatten::FlatSystem& flat_;
   const std::vector<int>& score_;
-  std::unordered_map<const Node*, AliasOf> link_;
+  std::vector<AliasOf> link_;     // by variable index, valid where linked_
+  std::vector<uint8_t> linked_;
+  std::vector<const Node*> order_;
 };
 
 // How much a variable is worth keeping: under der() (a state), fixed start, any start, own (not a
 // port's) variable.
 std::vector<int> KeepScores(const flatten::FlatSystem& flat) {
   std::vector<int> score(flat.variables.size(), 0);
-  std::unordered_set<const Node*> seen;
+  std::vector<uint8_t> seen(flat.ctx->NumNodes(), 0);  // by node id
+  std::vector<const Node*> stack;
   for (const auto& eq : flat.equations) {
     for (const Node* root : {eq.eq.lhs, eq.eq.rhs}) {
-      std::vector<const Node*> stack{root};
+      if (root == nullptr) continue;
+      stack.push_back(root);
       while (!stack.empty()) {
         const Node* n = stack.back();
         stack.pop_back();
-        if (!seen.insert(n).second) continue;
+        if (seen[n->id]) continue;
+        seen[n->id] = 1;
         if (n->op == Op::kDer) {
           const Node* v = n->args[0];
           while (v->op == Op::kDer) v = v->args[0];
@@ -205,7 +219,9 @@ AliasResult EliminateAliases(const flatten::FlatSystem& flat) {
       ++out.removed_equations;
     }
   }
-  for (const auto& [v, link] : sets.links()) {
+  out.aliases.reserve(sets.linked().size());
+  out.substitution.reserve(sets.linked().size());
+  for (const Node* v : sets.linked()) {
     const AliasOf r = sets.Find(v);
     out.aliases.emplace(v, r);
     out.substitution.emplace(v, r.root ? r.scale * Expr(r.root) + r.offset : r.offset);
