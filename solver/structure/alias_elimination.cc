@@ -3,8 +3,12 @@
 #include "solver/structure/alias_elimination.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <unordered_set>
+
+#include "core/base/error.h"
 
 namespace netdae::structure {
 
@@ -203,6 +207,68 @@ std::vector<int> KeepScores(const flatten::FlatSystem& flat) {
   return score;
 }
 
+// Fixed start values on variables that alias elimination joined must agree: x = scale*root +
+// offset with constant scale and offset turns each fixed start into a value of the root. Two that
+// differ can never both hold, so the model is refused here, naming both (netdae check sees it).
+// Relations through parameters are left to the initialization, which reports the same conflict.
+void CheckFixedStarts(const flatten::FlatSystem& flat, AliasSets& sets) {
+  struct Witness {
+    const Node* var;
+    double root_value;
+  };
+  std::unordered_map<const Node*, Witness> first;  // root (nullptr: a constant class) -> first fixed start
+  auto visit = [&](const Node* v) {
+    const flatten::FlatVariable& fv = flat.variables[v->index];
+    if (!fv.fixed || !fv.has_start || fv.discrete) return;
+    const AliasOf a = sets.Find(v);
+    if (!a.scale.IsConstant() || !a.offset.IsConstant()) return;
+    const double scale = a.scale.ConstantValue(), offset = a.offset.ConstantValue();
+    double value;
+    if (a.root == nullptr) {
+      value = offset;  // the class is a constant: compare with it directly
+      if (std::fabs(fv.start - value) <= 1e-9 * std::max(1.0, std::fabs(value))) return;
+    } else {
+      if (scale == 0.0) return;
+      value = (fv.start - offset) / scale;
+    }
+    auto [it, inserted] = first.emplace(a.root, Witness{v, value});
+    const bool conflict = a.root == nullptr ||
+                          (!inserted && std::fabs(it->second.root_value - value) >
+                                            1e-9 * std::max(1.0, std::max(std::fabs(value), std::fabs(it->second.root_value))));
+    if (!conflict) return;
+    std::ostringstream msg;
+    msg.precision(12);
+    auto describe = [&](const Node* n) {
+      const auto& f = flat.variables[n->index];
+      std::ostringstream d;
+      d.precision(12);
+      d << "'" << f.name << "' = " << f.start << " (fixed start";
+      if (!f.component.empty()) d << " of component '" << f.component << "'";
+      d << ")";
+      return d.str();
+    };
+    if (a.root == nullptr) {
+      msg << "conflicting initial conditions: " << describe(v) << ", but the equations fix '" << fv.name << "' = "
+          << value;
+    } else {
+      const Node* other = it->second.var;
+      msg << "conflicting initial conditions: " << describe(other) << " and " << describe(v)
+          << " cannot both hold: the connections make them one variable";
+      if (scale != 1.0 || offset != 0.0)
+        msg << " (" << fv.name << " = " << sym::ToString(a.scale) << "*" << flat.variables[a.root->index].name
+            << (offset != 0.0 ? " + " + sym::ToString(a.offset) : std::string()) << ")";
+    }
+    msg << "; remove one of them or make it a guess ({\"value\": ..., \"fixed\": false})";
+    throw Error(msg.str(), fv.start_where);
+  };
+  for (const Node* v : sets.linked()) visit(v);
+  // Roots last: an eliminated variable's start is the one written most often at a port.
+  for (const Node* v : sets.linked()) {
+    const AliasOf a = sets.Find(v);
+    if (a.root != nullptr && first.count(a.root)) visit(a.root);
+  }
+}
+
 }  // namespace
 
 AliasResult EliminateAliases(const flatten::FlatSystem& flat) {
@@ -219,6 +285,7 @@ AliasResult EliminateAliases(const flatten::FlatSystem& flat) {
       ++out.removed_equations;
     }
   }
+  CheckFixedStarts(flat, sets);
   out.aliases.reserve(sets.linked().size());
   out.substitution.reserve(sets.linked().size());
   for (const Node* v : sets.linked()) {
