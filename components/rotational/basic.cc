@@ -178,7 +178,8 @@ class Position final : public Component {
       "Forced movement of a flange by a reference angle signal (exact: index reduction; else 2nd-order filter).";
   static constexpr std::string_view kEquations =
       "phi = flange.phi; w = der(phi); a = der(w); exact: phi = phi_ref; not exact: "
-      "a = ((phi_ref - phi)*w_crit - af*w)*(w_crit/bf), af = 1.3617, bf = 0.6180, w_crit = 2*pi*f_crit";
+      "a = ((phi_ref - phi)*w_crit - af*w)*(w_crit/bf), af = 1.3617, bf = 0.6180, w_crit = 2*pi*f_crit, "
+      "initially phi = phi_ref";
   static constexpr std::string_view kSource = "Modelica.Mechanics.Rotational.Sources.Position";
   explicit Position(ComponentContext& ctx) : Component(ctx) {
     const bool exact = GetBool("exact", false, "true: follow phi_ref exactly (its derivatives are needed)");
@@ -199,6 +200,8 @@ class Position final : public Component {
       AddEquation(w == sym::der(phi));
       AddEquation(a == sym::der(w));
       AddEquation(a == ((phi_ref.across - phi) * w_crit - af * w) * (w_crit / bf));
+      // MSL: initial equation if not exact then phi = phi_ref (the filter starts on its reference).
+      AddInitialEquation(phi == phi_ref.across);
     }
   }
 };

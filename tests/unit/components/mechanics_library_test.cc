@@ -37,6 +37,7 @@ const std::vector<std::pair<std::string, std::map<std::string, model::Structural
       {"rotational.Speed", {{"exact", true}}},
       {"rotational.Position", {{"exact", true}}},
       {"rotational.QuadraticSpeedDependentTorque", {{"TorqueDirection", false}}},
+      {"rotational.LossyGear", {{"regularized", true}}},
       {"translational.Position", {{"exact", true}}},
       {"translational.Speed", {{"exact", true}}},
       {"powertrain.TorqueConverter", {{"useLockUp", false}}},
@@ -50,7 +51,9 @@ void ExpectBalanced(const std::string& type, std::map<std::string, model::Struct
   sym::Context ctx;
   model::ComponentContext cc(ctx, "c", type, std::move(structural));
   const auto comp = Library().Create(type, cc);
-  const Balance b = Count(*comp);
+  Balance b = Count(*comp);
+  // The discrete equations of a mode machine (rotational.LossyGear) count as equations.
+  b.equations += static_cast<int>(comp->discrete_equations().size());
   // Modelica's balance rule: each connection supplies one equation per flow, each source one per input.
   EXPECT_EQ(b.equations, b.variables - b.flows - b.inputs)
       << type << ": " << b.equations << " equations, " << b.variables << " variables, " << b.flows << " flows, "

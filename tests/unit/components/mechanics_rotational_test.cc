@@ -24,8 +24,10 @@ TEST(MechanicsRotational, IdealGearPassesPowerExactly) {
 struct GearPoint {
   double p_a, p_b, loss_power;
 };
+// rotational.LossyGear here is the regularized element (regularized = true); the MSL element with
+// its stuck mode is tested by simulation in mechanics_gear_test.cc.
 GearPoint LossyPoint(const std::string& type, std::map<std::string, double> params, double w_a, double tau_a) {
-  Bench b(type, std::move(params));
+  Bench b(type, std::move(params), {{"regularized", true}});
   b.Set("flange_a.phi", 0.0).Set("w_a", w_a).Set("flange_a.tau", tau_a);
   EXPECT_TRUE(b.Solve(true));
   return {b.PortPower("flange_a"), b.PortPower("flange_b"), b.Get("lossPower")};
