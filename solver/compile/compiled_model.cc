@@ -51,10 +51,15 @@ class Compiler {
     std::unordered_map<const Node*, bool> assigned;
     for (const auto& st : s_.statements)
       if (st.kind == structure::Statement::Kind::kAssign) assigned[st.target] = true;
+    // A state's derivative may itself be a state (index reduction can keep s and der(s), the
+    // chain's lower members, as states): it is then read from y, never from y'.
+    for (int i = 0; i < m_.n_; ++i) slot_[s_.unknowns[i].node] = m_.y_begin_ + i;
+    std::unordered_map<const Node*, int> unknown_row;
+    for (int i = 0; i < m_.n_; ++i) unknown_row[s_.unknowns[i].node] = i;
     for (int i = 0; i < m_.n_; ++i) {
       const structure::Unknown& u = s_.unknowns[i];
-      slot_[u.node] = m_.y_begin_ + i;
-      if (u.derivative && !assigned.count(u.derivative)) slot_[u.derivative] = m_.yp_begin_ + i;
+      if (u.derivative && !assigned.count(u.derivative) && !unknown_row.count(u.derivative))
+        slot_[u.derivative] = m_.yp_begin_ + i;
     }
 
     m_.residual_slot_.assign(m_.n_, -1);
@@ -78,6 +83,17 @@ class Compiler {
           m_.row_equation_[st.row] = st.equation;
           break;
       }
+    }
+    // No statement computes the derivative of a state whose derivative is another state: its row
+    // is the chain link F = y[der(x)] - y'[x].
+    for (int i = 0; i < m_.n_states_; ++i) {
+      if (m_.residual_slot_[i] >= 0) continue;
+      auto it = unknown_row.find(s_.unknowns[i].derivative);
+      if (it == unknown_row.end()) continue;
+      const int r = NewSlot(false);
+      m_.main_.Push({TOp::kSub, r, m_.y_begin_ + it->second, m_.yp_begin_ + i, 0});
+      m_.residual_slot_[i] = r;
+      m_.chain_row_.push_back(i);
     }
     for (int i = 0; i < m_.n_; ++i) NETDAE_CHECK(m_.residual_slot_[i] >= 0);
 
@@ -589,7 +605,11 @@ std::shared_ptr<const CompiledModel> CompiledModel::Compile(const flatten::FlatS
 
 std::string CompiledModel::DescribeRow(int row) const {
   const int e = row_equation_[row];
-  if (e < 0) return "residual of " + unknown_names_[row];
+  if (e < 0) {
+    if (std::find(chain_row_.begin(), chain_row_.end(), row) != chain_row_.end())
+      return "der(" + unknown_names_[row] + ") is the state der(" + unknown_names_[row] + ") (derivative chain)";
+    return "residual of " + unknown_names_[row];
+  }
   return equation_text_[e];
 }
 

@@ -125,6 +125,7 @@ class CompiledModel {
   std::vector<std::pair<int, double>> constants_;  // slot, value
   std::vector<int> residual_slot_;                 // per row
   std::vector<int> row_equation_;
+  std::vector<int> chain_row_;  // state rows whose derivative is itself a state (F = y[der] - y')
   std::vector<EventRelation> relations_;
   std::vector<OutputSpec> outputs_;
   sim::SparsityPattern pattern_;

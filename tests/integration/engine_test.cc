@@ -95,6 +95,52 @@ TEST(Engine, ExactSpeedSourceDrivingAnInertiaIsIndexReduced) {
   }
 }
 
+// A filtered speed source (exact = false) on a body whose position is fixed at the start: index
+// reduction keeps the position and its derivative as states (a derivative chain), whose link row
+// y[der(x)] - y'[x] no equation computes. MSL: the speed follows w_ref with the first-order lag
+// (settled at the start), the position integrates it from its start.
+void CheckFilteredSpeedSource(const std::string& family, const std::string& body, const std::string& ref_port,
+                              const std::string& pos, const std::string& vel, bool fix_body_start) {
+  Pipeline p;
+  p.Add("ref", "signal.Ramp");
+  p.Add("speed", family + ".Speed");
+  p.Add("body", body);
+  p.Connect({"ref.y", "speed." + ref_port});
+  p.Connect({"speed.flange", "body.flange_a"});
+  p.Set("ref.offset", 5.0);
+  p.Set("ref.height", 20.0);
+  p.Set("ref.duration", 10.0);
+  p.Set("speed.f_crit", 5.0);
+  if (fix_body_start) p.Start("body." + pos, 0.0);
+  p.Build({"body." + vel, "body." + pos});
+  EXPECT_EQ(p.compiled->NumStates(), 2);
+  run::RunOptions o;
+  o.stop = 1.0;
+  o.interval = 0.01;
+  o.rtol = 1e-9;
+  o.atol = 1e-11;
+  run::MemorySink sink;
+  const run::RunResult r = p.Run(o, sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto v = sink.Column("body." + vel);
+  const auto x = sink.Column("body." + pos);
+  // w' = wc (5 + 2 t - w), w(0) = 5: w = 5 + 2 t - (2/wc)(1 - exp(-wc t)).
+  const double wc = 2 * M_PI * 5.0, k = 2.0 / wc;
+  for (size_t i = 0; i < v.size(); i += 5) {
+    const double t = sink.times()[i];
+    EXPECT_NEAR(v[i], 5 + 2 * t - k * (1 - std::exp(-wc * t)), 1e-6) << family << " t = " << t;
+    EXPECT_NEAR(x[i], 5 * t + t * t - k * t + k / wc * (1 - std::exp(-wc * t)), 1e-6) << family << " t = " << t;
+  }
+}
+
+TEST(Engine, FilteredTranslationalSpeedSourceWithItsFixedPositionStartDrivesAMass) {
+  CheckFilteredSpeedSource("translational", "translational.Mass", "v_ref", "s", "v", false);
+}
+
+TEST(Engine, FilteredRotationalSpeedSourceDrivesAnInertiaWithAFixedAngle) {
+  CheckFilteredSpeedSource("rotational", "rotational.Inertia", "w_ref", "phi", "w", true);
+}
+
 // The Cartesian pendulum as user equations with a Lagrange multiplier (index 3).
 class Pendulum final : public model::Component {
  public:
