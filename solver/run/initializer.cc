@@ -466,28 +466,39 @@ InitReport Initialize(compile::Instance& inst, const InitOptions& options) {
   // Constant initial equations and over-determined rows must hold at the solution.
   std::vector<double> v;
   sys.Evaluate(v);
+  // Who asked for an initial equation, and the other initial equations sharing an unknown with
+  // row i (through the aliases they are written in): what a redundant or conflicting row is
+  // measured against.
+  auto who = [&](int row) {
+    const int mr = sys.row(row).model_row;
+    if (mr < sys.n()) return std::string();
+    const std::string& c = m.init_equations()[mr - sys.n()].component;
+    return c.empty() ? std::string() : " (component '" + c + "')";
+  };
+  auto others_of = [&](int i, bool solved_only) {
+    std::string others;
+    const auto& mine = sys.row(i).columns;
+    for (int j = 0; j < sys.NumRows(); ++j) {
+      if (j == i || sys.row(j).model_row < sys.n()) continue;
+      if (solved_only && std::find(redundant.begin(), redundant.end(), j) != redundant.end()) continue;
+      const auto& theirs = sys.row(j).columns;
+      bool shared = false;
+      for (int c : mine) shared = shared || std::binary_search(theirs.begin(), theirs.end(), c);
+      if (shared) others += (others.empty() ? "'" : ", '") + sys.row(j).text + "'" + who(j);
+    }
+    return others;
+  };
   for (int i : redundant) {
     const double s = std::fabs(v[i] * sys.RowScale(i));
-    if (s <= 1e-6) {
-      rep.warnings.push_back("redundant initial equation (consistent, ignored): " + sys.row(i).text);
+    const bool consistent = s <= 1e-6;
+    // A consistent row follows from the solved ones; a conflict is named against all others.
+    const std::string others = others_of(i, consistent);
+    if (consistent) {
+      rep.warnings.push_back("redundant initial conditions: '" + sys.row(i).text + "'" + who(i) + " follows from " +
+                             (others.empty() ? "the other initial conditions" : others) +
+                             "; it is consistent and ignored");
     } else {
       ok = false;
-      // Name the initial equations it contradicts: those sharing an unknown with it.
-      auto who = [&](int row) {
-        const int mr = sys.row(row).model_row;
-        if (mr < sys.n()) return std::string();
-        const std::string& c = m.init_equations()[mr - sys.n()].component;
-        return c.empty() ? std::string() : " (component '" + c + "')";
-      };
-      std::string others;
-      const auto& mine = sys.row(i).columns;
-      for (int j = 0; j < sys.NumRows(); ++j) {
-        if (j == i || sys.row(j).model_row < sys.n()) continue;
-        const auto& theirs = sys.row(j).columns;
-        bool shared = false;
-        for (int c : mine) shared = shared || std::binary_search(theirs.begin(), theirs.end(), c);
-        if (shared) others += (others.empty() ? "'" : ", '") + sys.row(j).text + "'" + who(j);
-      }
       rep.failure += "over-determined initial conditions: '" + sys.row(i).text + "'" + who(i) +
                      (others.empty() ? " conflicts with the other initial equations"
                                      : " contradicts " + others + "; remove one of them or make it a guess "

@@ -2,6 +2,7 @@
 // equation, the Dynasty passes, and the report of a failed initialization.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/flatten/parameters.h"
@@ -171,6 +172,58 @@ TEST(Init, DynastyPassesSucceedWhereTheFullSolveFails) {
   const run::RunResult r = run::Simulate(m.s.compiled, m.s.loaded.parameter_values, m.Options(), sink);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_NEAR(sink.Column("e.x").back(), 7.0, 1e-6);
+}
+
+// A clutch released from the start (f_normalized = 0) between inertias at different fixed speeds:
+// free mode, zero torque, both speeds constant.
+TEST(Init, ReleasedClutchBetweenDifferentSpeedsStartsFree) {
+  NetlistModel m("released_clutch.json");
+  const run::InitReport rep = run::Initialize(m.s.compiled, m.s.loaded.parameter_values, m.Options());
+  ASSERT_TRUE(rep.ok) << rep.Format();
+  EXPECT_NEAR(rep.y[m.Row("J1.w")], 100.0, 1e-12);
+  EXPECT_NEAR(rep.y[m.Row("J2.w")], 0.0, 1e-12);
+  EXPECT_NEAR(rep.yp[m.Row("J1.w")], 0.0, 1e-12);
+  EXPECT_NEAR(rep.yp[m.Row("J2.w")], 0.0, 1e-12);
+  run::MemorySink sink;
+  const run::RunResult r = run::Simulate(m.s.compiled, m.s.loaded.parameter_values, m.Options(), sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto w1 = sink.Column("J1.w"), w2 = sink.Column("J2.w"), tau = sink.Column("clutch.tau");
+  const auto mode = sink.Column("clutch.mode");
+  for (size_t i = 0; i < w1.size(); ++i) {
+    EXPECT_NEAR(w1[i], 100.0, 1e-9) << sink.times()[i];
+    EXPECT_NEAR(w2[i], 0.0, 1e-9) << sink.times()[i];
+    EXPECT_EQ(tau[i], 0.0) << sink.times()[i];
+    EXPECT_EQ(mode[i], 2.0) << sink.times()[i];  // free
+  }
+}
+
+// Rigidly joined inertias share one speed: two fixed starts on it over-determine the initial
+// system by one row. Consistent, the run goes on and the report says which start follows from which
+// (a warning that `netdae init` and `netdae run` can show); conflicting, initialization fails.
+TEST(Init, ConsistentRedundantFixedStartsAreAcceptedWithAWarning) {
+  NetlistModel m("redundant_starts.json");
+  const run::InitReport rep = run::Initialize(m.s.compiled, m.s.loaded.parameter_values, m.Options());
+  ASSERT_TRUE(rep.ok) << rep.Format();
+  EXPECT_NEAR(rep.y[m.Row("J1.w")], 10.0, 1e-12);
+  const std::string expected =
+      "redundant initial conditions: 'J2.w = 10 (fixed start of J2.w)' (component 'J2') follows from "
+      "'J1.w = 10 (fixed start of J1.w)' (component 'J1'); it is consistent and ignored";
+  EXPECT_NE(std::find(rep.warnings.begin(), rep.warnings.end(), expected), rep.warnings.end()) << rep.Format();
+  EXPECT_NE(rep.Format().find("warning: " + expected), std::string::npos) << rep.Format();
+  run::MemorySink sink;
+  const run::RunResult r = run::Simulate(m.s.compiled, m.s.loaded.parameter_values, m.Options(), sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_NE(std::find(r.init_warnings.begin(), r.init_warnings.end(), expected), r.init_warnings.end());
+}
+
+TEST(Init, ConflictingFixedStartsStillFail) {
+  NetlistModel m("conflicting_starts.json");
+  const run::InitReport rep = run::Initialize(m.s.compiled, m.s.loaded.parameter_values, m.Options());
+  EXPECT_FALSE(rep.ok);
+  EXPECT_NE(rep.failure.find("over-determined initial conditions: 'J2.w = 0 (fixed start of J2.w)' (component "
+                             "'J2') contradicts 'J1.w = 10 (fixed start of J1.w)' (component 'J1')"),
+            std::string::npos)
+      << rep.Format();
 }
 
 }  // namespace
