@@ -100,6 +100,7 @@ int RunRun(const RunArgs& args) {
   Progress progress(ro.start, ro.stop, !args.quiet);
   ro.progress = [&](double t) { progress.Update(t); };
   const run::RunResult r = run::Simulate(s.compiled, s.loaded.parameter_values, ro, *sink);
+  PrintWarnings(r.init_warnings);  // e.g. consistent redundant initial conditions
   const double build = s.load_seconds + s.sort_seconds + s.compile_seconds;
   if (args.stats || !r.ok) {
     const auto& st = r.stats;
