@@ -265,6 +265,14 @@ std::vector<const Node*> PostOrderOpaque(const Node* root, bool opaque_der) {
   return order;
 }
 
+// Node n with its arguments replaced: der(x) with x replaced is the replacement's time derivative,
+// pre(x) the pre of each of its variables, anything else the same operation on the new arguments.
+Expr Rebuild(const Node* n, const std::vector<Expr>& args) {
+  if (n->op == Op::kDer) return der(args[0]);
+  if (n->op == Op::kPre) return PreOf(args[0]);
+  return Make(n->op, args, n->index);
+}
+
 Expr SubstituteImpl(const Expr& e, const std::unordered_map<const Node*, Expr>& map, bool opaque_der) {
   if (e.IsBare()) return e;
   const std::vector<const Node*> order = PostOrderOpaque(e.node(), opaque_der);
@@ -288,15 +296,7 @@ Expr SubstituteImpl(const Expr& e, const std::unordered_map<const Node*, Expr>& 
       changed |= c.node() != n->args[i];
       args.push_back(c);
     }
-    if (!changed) {
-      out.emplace(n, Expr(n));
-    } else if (n->op == Op::kDer) {
-      out.emplace(n, der(args[0]));  // der(x) with x replaced is the replacement's time derivative
-    } else if (n->op == Op::kPre) {
-      out.emplace(n, PreOf(args[0]));
-    } else {
-      out.emplace(n, Make(n->op, args, n->index));
-    }
+    out.emplace(n, changed ? Rebuild(n, args) : Expr(n));
   }
   return out.at(e.node());
 }
@@ -360,12 +360,7 @@ Expr Substituter::operator()(const Expr& e) {
       changed |= c.node() != node->args[i];
       args.push_back(c);
     }
-    Expr out;
-    if (!changed) out = Expr(node);
-    else if (node->op == Op::kDer) out = der(args[0]);
-    else if (node->op == Op::kPre) out = PreOf(args[0]);
-    else out = Make(node->op, args, node->index);
-    Remember(node, out);
+    Remember(node, changed ? Rebuild(node, args) : Expr(node));
   }
   return memo_[e.node()->id];
 }

@@ -410,13 +410,9 @@ class Compiler {
     }
   }
 
-  // The zero-crossing functions read only the operands of the relations: IDA evaluates them after
-  // every step, and in a model whose events come from a gait or a clock that slice is a few
-  // instructions out of thousands.
-  void SliceRootTape() {
-    std::vector<uint8_t> needed(m_.work_size_, 0);
-    for (const auto& r : m_.relations_) needed[r.slot_a] = needed[r.slot_b] = 1;
-    const auto& code = m_.main_.code();
+  // The instructions of `code` that the slots marked in `needed` depend on (a backward slice;
+  // `needed` is extended with every slot the kept instructions read).
+  static std::vector<uint8_t> BackwardSlice(const std::vector<Instr>& code, std::vector<uint8_t>& needed) {
     std::vector<uint8_t> keep(code.size(), 0);
     int ops[3];
     for (size_t j = code.size(); j-- > 0;) {
@@ -424,6 +420,17 @@ class Compiler {
       keep[j] = 1;
       for (int k = Operands(code[j], ops); k-- > 0;) needed[ops[k]] = 1;
     }
+    return keep;
+  }
+
+  // The zero-crossing functions read only the operands of the relations: IDA evaluates them after
+  // every step, and in a model whose events come from a gait or a clock that slice is a few
+  // instructions out of thousands.
+  void SliceRootTape() {
+    std::vector<uint8_t> needed(m_.work_size_, 0);
+    for (const auto& r : m_.relations_) needed[r.slot_a] = needed[r.slot_b] = 1;
+    const auto& code = m_.main_.code();
+    const std::vector<uint8_t> keep = BackwardSlice(code, needed);
     m_.roots_ = Tape(tables_);
     for (size_t j = 0; j < code.size(); ++j)
       if (keep[j]) m_.roots_.Push(code[j]);
@@ -442,12 +449,7 @@ class Compiler {
     for (const Instr& i : m_.event_tape_.code())
       for (int k = Operands(i, ops); k-- > 0;) needed[ops[k]] = 1;
     const auto& code = m_.main_.code();
-    std::vector<uint8_t> keep(code.size(), 0);
-    for (size_t j = code.size(); j-- > 0;) {
-      if (!needed[code[j].dst]) continue;
-      keep[j] = 1;
-      for (int k = Operands(code[j], ops); k-- > 0;) needed[ops[k]] = 1;
-    }
+    const std::vector<uint8_t> keep = BackwardSlice(code, needed);
     Tape main(tables_), post(tables_);
     for (size_t j = 0; j < code.size(); ++j) (keep[j] ? main : post).Push(code[j]);
     for (const Instr& i : m_.output_tape_.code()) post.Push(i);
@@ -552,25 +554,7 @@ class Compiler {
       for (int r : rows_of_col[c]) p.rowind.push_back(r);  // ascending: rows visited in order
       p.colptr[c + 1] = static_cast<int64_t>(p.rowind.size());
     }
-    // Greedy distance-2 colouring: columns sharing a row get different colours.
-    m_.column_color_.assign(m_.n_, -1);
-    std::vector<int> mark;
-    int n_colors = 0;
-    for (int c = 0; c < m_.n_; ++c) {
-      for (int r : rows_of_col[c])
-        for (int o : cols_of_row[r]) {
-          const int oc = m_.column_color_[o];
-          if (oc >= 0) {
-            if (static_cast<int>(mark.size()) <= oc) mark.resize(oc + 1, -1);
-            mark[oc] = c;
-          }
-        }
-      int color = 0;
-      while (color < static_cast<int>(mark.size()) && mark[color] == c) ++color;
-      m_.column_color_[c] = color;
-      n_colors = std::max(n_colors, color + 1);
-    }
-    m_.n_colors_ = std::max(n_colors, 1);
+    m_.column_color_ = GreedyColumnColouring(rows_of_col, cols_of_row, &m_.n_colors_);
     m_.jac_source_.resize(p.rowind.size());
     for (int c = 0; c < m_.n_; ++c)
       for (int64_t k = p.colptr[c]; k < p.colptr[c + 1]; ++k)
@@ -626,6 +610,28 @@ Instance::Instance(std::shared_ptr<const CompiledModel> model, const std::vector
   condition_pre_.assign(m.when_.size(), 0);
   root_offset_.assign(m.relations_.size(), 0.0);
   tangents_.assign(static_cast<size_t>(m.work_size_) * m.n_colors_, 0.0);
+}
+
+std::vector<int> GreedyColumnColouring(const std::vector<std::vector<int>>& rows_of_col,
+                                       const std::vector<std::vector<int>>& cols_of_row, int* n_colors) {
+  std::vector<int> color(rows_of_col.size(), -1);
+  std::vector<int> mark;  // mark[k] == c: colour k is taken by a neighbour of column c
+  int used = 0;
+  for (int c = 0; c < static_cast<int>(rows_of_col.size()); ++c) {
+    for (int r : rows_of_col[c])
+      for (int o : cols_of_row[r]) {
+        const int oc = color[o];
+        if (oc < 0) continue;
+        if (static_cast<int>(mark.size()) <= oc) mark.resize(oc + 1, -1);
+        mark[oc] = c;
+      }
+    int k = 0;
+    while (k < static_cast<int>(mark.size()) && mark[k] == c) ++k;
+    color[c] = k;
+    used = std::max(used, k + 1);
+  }
+  *n_colors = std::max(used, 1);
+  return color;
 }
 
 void Instance::Load(double t, const double* y, const double* yp) {

@@ -212,4 +212,11 @@ class Instance final : public sim::DaeSystem {
   bool keep_ties_ = false;
 };
 
+/// Greedy distance-2 colouring of a sparse pattern's columns: two columns that share a row get
+/// different colours, so one tangent sweep per colour gives every column of the Jacobian.
+/// rows_of_col[c] lists the rows column c touches, cols_of_row[r] the columns of row r. Returns the
+/// colour of each column; *n_colors (at least 1) is how many were used.
+std::vector<int> GreedyColumnColouring(const std::vector<std::vector<int>>& rows_of_col,
+                                       const std::vector<std::vector<int>>& cols_of_row, int* n_colors);
+
 }  // namespace netdae::compile

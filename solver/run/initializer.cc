@@ -164,20 +164,8 @@ class SubSystem final : public sim::NonlinearSystem {
       pattern_.colptr[j + 1] = static_cast<int64_t>(pattern_.rowind.size());
     }
     color_.assign(sys.NumColumns(), -1);
-    std::vector<int> mark;
-    for (size_t j = 0; j < cols_.size(); ++j) {
-      for (int i : rows_of_col[j])
-        for (int o : cols_of_row[i]) {
-          const int oc = color_[cols_[o]];
-          if (oc < 0) continue;
-          if (static_cast<int>(mark.size()) <= oc) mark.resize(oc + 1, -1);
-          mark[oc] = static_cast<int>(j);
-        }
-      int c = 0;
-      while (c < static_cast<int>(mark.size()) && mark[c] == static_cast<int>(j)) ++c;
-      color_[cols_[j]] = c;
-      n_colors_ = std::max(n_colors_, c + 1);
-    }
+    const std::vector<int> local_color = compile::GreedyColumnColouring(rows_of_col, cols_of_row, &n_colors_);
+    for (size_t j = 0; j < cols_.size(); ++j) color_[cols_[j]] = local_color[j];
     x0_.resize(cols_.size());
     for (size_t j = 0; j < cols_.size(); ++j) x0_[j] = sys.Value(cols_[j]);
   }

@@ -262,11 +262,13 @@ void CheckFixedStarts(const flatten::FlatSystem& flat, AliasSets& sets) {
     throw Error(msg.str(), fv.start_where);
   };
   for (const Node* v : sets.linked()) visit(v);
-  // Roots last: an eliminated variable's start is the one written most often at a port.
-  for (const Node* v : sets.linked()) {
-    const AliasOf a = sets.Find(v);
-    if (a.root != nullptr && first.count(a.root)) visit(a.root);
-  }
+  // Then each kept variable that a fixed start reached (an eliminated variable's start is the one
+  // most often written at a port, so it is the first witness).
+  std::vector<const Node*> roots;
+  for (const auto& [root, witness] : first)
+    if (root != nullptr) roots.push_back(root);
+  std::sort(roots.begin(), roots.end(), [](const Node* a, const Node* b) { return a->index < b->index; });
+  for (const Node* r : roots) visit(r);
 }
 
 }  // namespace
