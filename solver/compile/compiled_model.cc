@@ -120,6 +120,10 @@ class Compiler {
     SliceRootTape();
     StartValues();
     Sparsity();
+    // Last: the analyses above read the tapes in emission order.
+    m_.main_.Schedule();
+    m_.roots_.Schedule();
+    m_.output_tape_.Schedule();
   }
 
  private:
@@ -386,27 +390,6 @@ class Compiler {
       while (base->op == Op::kDer) base = base->args[0];
       if (v->op == Op::kVar) m_.nominal_[i] = std::fabs(flat_.variables[base->index].nominal);
       if (!(m_.nominal_[i] > 0)) m_.nominal_[i] = 1.0;
-    }
-  }
-
-  // Slots an instruction reads (table ids in c are not slots).
-  static int Operands(const Instr& i, int out[3]) {
-    switch (i.op) {
-      case TOp::kIf:
-        out[0] = i.a;
-        out[1] = i.b;
-        out[2] = i.c;
-        return 3;
-      case TOp::kCopy: case TOp::kNeg: case TOp::kSin: case TOp::kCos: case TOp::kTan: case TOp::kAsin:
-      case TOp::kAcos: case TOp::kAtan: case TOp::kSinh: case TOp::kCosh: case TOp::kTanh: case TOp::kExp:
-      case TOp::kLog: case TOp::kLog10: case TOp::kSqrt: case TOp::kAbs: case TOp::kSign: case TOp::kFloor:
-      case TOp::kNot: case TOp::kTable1D: case TOp::kTable1DSlope:
-        out[0] = i.a;
-        return 1;
-      default:
-        out[0] = i.a;
-        out[1] = i.b;
-        return 2;
     }
   }
 
