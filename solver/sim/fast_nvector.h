@@ -10,12 +10,12 @@ namespace netdae::sim {
 /// How the reductions (dot product, norms) add up their terms.
 enum class ReductionOrder {
   /// SUNDIALS' own left-to-right order: every kernel is bitwise identical to the stock one, so an
-  /// integration takes exactly the steps it takes with the stock kernels. The default: on IDA runs
-  /// it costs only a few percent against kBlocked (KLU and the residual dominate once the vector
-  /// kernels are compiled with optimization).
+  /// integration takes exactly the steps it takes with the stock kernels (for comparing with them).
   kSequential,
   /// Four interleaved partial sums: the reductions themselves run up to 4x faster on long vectors;
   /// results differ from SUNDIALS' by rounding (a few ulps of the sum), so step sequences differ.
+  /// The integrator's default: with the residual scheduled into spans the sequential norms were
+  /// 4 % of a 1000-inertia chain's run, three times what the blocked ones cost.
   kBlocked,
 };
 

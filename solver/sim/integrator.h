@@ -51,7 +51,8 @@ struct IntegratorOptions {
   /// netdae's optimized N_Vector kernels (see fast_nvector.h); off only to benchmark the stock
   /// ones.
   bool fast_kernels = true;
-  ReductionOrder reduction_order = ReductionOrder::kSequential;
+  /// Blocked: the norms IDA takes several times per step run up to 4x faster (see fast_nvector.h).
+  ReductionOrder reduction_order = ReductionOrder::kBlocked;
   /// IDACalcIC limits; 0 = IDA's defaults (10 Newton iterations, 4 Jacobians, 5 step reductions).
   int ic_max_iterations = 0;
   int ic_max_jacobians = 0;
