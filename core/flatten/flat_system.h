@@ -24,7 +24,9 @@ struct FlatVariable {
   double nominal = 1.0;
   bool output = false;
   bool discrete = false;
-  Location start_where;  // where a netlist start value was given
+  // Where a netlist start value was given; null for a component's own start. Held by pointer:
+  // a Location is five times the rest of the variable, and 10^6 variables have none.
+  std::shared_ptr<const Location> start_where;
 };
 
 struct FlatParameter {

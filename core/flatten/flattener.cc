@@ -2,7 +2,8 @@
 // turns connection sets into across equalities and through sums (Modelica connection semantics).
 #include <algorithm>
 #include <numeric>
-#include <unordered_map>
+#include <span>
+#include <string_view>
 
 #include "core/flatten/flat_system.h"
 
@@ -20,21 +21,22 @@ int FlatSystem::FindParameter(const std::string& name) const {
 
 namespace {
 
+// One port of a connection set. The path and location are the ConnectionSpec's own, which the
+// component tree keeps for as long as Flatten runs.
 struct PortRef {
   const model::Port* port;
-  std::string written;  // the path as the user wrote it (relative to `owner`)
-  const model::Component* owner;
-  Location where;
+  const std::string* written;  // the path as the user wrote it (relative to its component)
+  const Location* where;
 };
 
 // Resolves "a.b.port" relative to `c`: the last segment is a port, the others children.
 const model::Port* ResolvePort(const model::Component& c, const std::string& path, const Location& where) {
   const model::Component* cur = &c;
-  std::string rest = path;
+  std::string_view rest = path;
   while (true) {
     const auto d = rest.find('.');
-    if (d == std::string::npos) break;
-    const std::string head = rest.substr(0, d);
+    if (d == std::string_view::npos) break;
+    const std::string_view head = rest.substr(0, d);
     const model::Component* next = cur->FindChild(head);
     if (!next) {
       std::vector<std::string> names;
@@ -43,7 +45,7 @@ const model::Port* ResolvePort(const model::Component& c, const std::string& pat
         names.push_back(q.substr(q.rfind('.') == std::string::npos ? 0 : q.rfind('.') + 1));
       }
       // A port written with a dot typo (e.g. "J1flange_a") lands here too.
-      throw Error("connection to '" + path + "': no component '" + head + "'" +
+      throw Error("connection to '" + path + "': no component '" + std::string(head) + "'" +
                       (cur->instance().empty() ? "" : " in '" + cur->instance() + "'") +
                       model::DidYouMean(head, names),
                   where);
@@ -60,11 +62,29 @@ const model::Port* ResolvePort(const model::Component& c, const std::string& pat
   if (!p) {
     std::vector<std::string> names;
     for (const auto& ps : cur->port_specs()) names.push_back(ps.name);
-    throw Error("connection to '" + path + "': '" + cur->instance() + "' (" + cur->type() + ") has no port '" + rest +
-                    "'" + model::DidYouMean(rest, names),
+    throw Error("connection to '" + path + "': '" + cur->instance() + "' (" + cur->type() + ") has no port '" +
+                    std::string(rest) + "'" + model::DidYouMean(rest, names),
                 where);
   }
   return p;
+}
+
+// Upper bounds of what Flatten emits, from one walk of the tree, so its arrays are allocated once.
+struct TreeCounts {
+  size_t equations = 0;  // component equations plus at most one per port for the connections
+  size_t initial_equations = 0;
+  size_t port_refs = 0;
+  size_t connection_sets = 0;
+  size_t ports = 0;
+};
+
+void Count(const model::Component& c, TreeCounts& n) {
+  n.equations += c.equations().size() + c.port_specs().size();
+  n.initial_equations += c.initial_equations().size();
+  n.ports += c.port_specs().size();
+  n.connection_sets += c.connections().size();
+  for (const auto& cs : c.connections()) n.port_refs += cs.ports.size();
+  for (const auto& ch : c.children()) Count(*ch, n);
 }
 
 struct UnionFind {
@@ -105,7 +125,15 @@ class Flattener {
       fp.where = mp.where;
       param_seen_[p.index()] = true;
     }
+    TreeCounts counts;
+    Count(root, counts);
+    flat_.equations.reserve(counts.equations);
+    flat_.initial_equations.reserve(counts.initial_equations);
+    refs_.reserve(counts.port_refs);
+    set_begin_.reserve(counts.connection_sets + 1);
+    ports_.reserve(counts.ports);
     Visit(root);
+    set_begin_.push_back(refs_.size());
     Connect();
     for (size_t i = 0; i < flat_.variables.size(); ++i) NETDAE_CHECK(var_seen_[i]);
     for (size_t i = 0; i < flat_.parameters.size(); ++i) NETDAE_CHECK(param_seen_[i]);
@@ -154,9 +182,8 @@ class Flattener {
     for (const auto& w : c.when_clauses()) flat_.when_clauses.push_back(w);
     for (const auto& d : c.discrete_equations()) flat_.discrete_equations.push_back(d);
     for (const auto& cs : c.connections()) {
-      std::vector<PortRef> refs;
-      for (const auto& path : cs.ports) refs.push_back({ResolvePort(c, path, cs.where), path, &c, cs.where});
-      connections_.push_back(std::move(refs));
+      set_begin_.push_back(refs_.size());
+      for (const auto& path : cs.ports) refs_.push_back({ResolvePort(c, path, cs.where), &path, &cs.where});
     }
     for (const auto& ch : c.children()) Visit(*ch);
     CollectPorts(c);
@@ -165,47 +192,65 @@ class Flattener {
   void CollectPorts(const model::Component& c) {
     for (const auto& ps : c.port_specs()) {
       const model::Port* p = c.FindPort(ps.name);
-      if (port_id_.emplace(p->across.node(), static_cast<int>(ports_.size())).second) {
+      int& id = PortId(p);
+      if (id < 0) {
+        id = static_cast<int>(ports_.size());
         ports_.push_back(p);
         uf_.Add();
       }
     }
   }
 
+  // The port index of a port, by the node id of its across variable (exported ports share it).
+  int& PortId(const model::Port* p) {
+    const uint32_t id = p->across.node()->id;
+    if (id >= port_id_.size()) port_id_.resize(std::max<size_t>(id + 1, flat_.ctx->NumNodes()), -1);
+    return port_id_[id];
+  }
+
   void Connect() {
     std::vector<int> in_set(ports_.size(), 0);
-    std::vector<Location> first_where(ports_.size());
+    std::vector<const Location*> first_where(ports_.size(), nullptr);
     std::vector<int> rank(ports_.size(), 0);  // order of first mention, so messages follow the netlist
     int next_rank = 0;
-    for (const auto& refs : connections_) {
+    for (size_t k = 0; k + 1 < set_begin_.size(); ++k) {
+      const std::span<const PortRef> refs(refs_.data() + set_begin_[k], set_begin_[k + 1] - set_begin_[k]);
       if (refs.size() < 2) {
         throw Error("a connection set needs two or more ports, got " + std::to_string(refs.size()),
-                    refs.empty() ? Location{} : refs[0].where);
+                    refs.empty() ? Location{} : *refs[0].where);
       }
-      const int a = port_id_.at(refs[0].port->across.node());
+      const int a = PortId(refs[0].port);
       for (size_t i = 0; i < refs.size(); ++i) {
-        const int b = port_id_.at(refs[i].port->across.node());
+        const int b = PortId(refs[i].port);
         CheckCompatible(refs[0], refs[i]);
         uf_.Union(a, b);
         if (!in_set[b]) rank[b] = next_rank++;
         in_set[b] = 1;
-        if (first_where[b].pointer.empty()) first_where[b] = refs[i].where;
+        if (!first_where[b] || first_where[b]->pointer.empty()) first_where[b] = refs[i].where;
       }
     }
-    // Group ports by root, in first-seen order so equation order is deterministic.
-    std::unordered_map<int, std::vector<int>> sets;
-    std::vector<int> roots;
+    // Group ports by root, in first-seen order so equation order is deterministic: the members of
+    // set s are members[begin[s] .. begin[s + 1]).
+    std::vector<int> set_of_root(ports_.size(), -1);
+    std::vector<int> begin{0};
     for (size_t i = 0; i < ports_.size(); ++i) {
       if (!in_set[i]) continue;
-      const int r = uf_.Find(static_cast<int>(i));
-      auto [it, fresh] = sets.try_emplace(r);
-      if (fresh) roots.push_back(r);
-      it->second.push_back(static_cast<int>(i));
+      int& s = set_of_root[uf_.Find(static_cast<int>(i))];
+      if (s < 0) {
+        s = static_cast<int>(begin.size()) - 1;
+        begin.push_back(0);
+      }
+      ++begin[s + 1];
     }
-    for (int r : roots) {
-      std::vector<int>& m = sets[r];
+    for (size_t s = 1; s < begin.size(); ++s) begin[s] += begin[s - 1];
+    std::vector<int> members(begin.back());
+    std::vector<int> fill(begin.begin(), begin.end() - 1);
+    for (size_t i = 0; i < ports_.size(); ++i)
+      if (in_set[i]) members[fill[set_of_root[uf_.Find(static_cast<int>(i))]]++] = static_cast<int>(i);
+    for (size_t s = 0; s + 1 < begin.size(); ++s) {
+      const std::span<int> m(members.data() + begin[s], begin[s + 1] - begin[s]);
       std::sort(m.begin(), m.end(), [&](int x, int y) { return rank[x] < rank[y]; });
-      Emit(m, first_where[m[0]]);
+      Emit(m, *first_where[m[0]]);
     }
     for (size_t i = 0; i < ports_.size(); ++i) {
       if (in_set[i]) continue;
@@ -233,13 +278,13 @@ class Flattener {
     const model::Domain da = a.port->domain, db = b.port->domain;
     const bool pa = model::IsPhysical(da), pb = model::IsPhysical(db);
     if ((pa || pb) && da != db) {
-      throw Error("cannot connect '" + a.written + "' (" + std::string(model::Info(da).name) + ") to '" + b.written +
-                      "' (" + std::string(model::Info(db).name) + "): ports of different domains",
-                  b.where);
+      throw Error("cannot connect '" + *a.written + "' (" + std::string(model::Info(da).name) + ") to '" +
+                      *b.written + "' (" + std::string(model::Info(db).name) + "): ports of different domains",
+                  *b.where);
     }
   }
 
-  void Emit(const std::vector<int>& members, const Location& where) {
+  void Emit(std::span<const int> members, const Location& where) {
     std::string text = "connect(";
     for (size_t i = 0; i < members.size(); ++i) text += (i ? ", " : "") + ports_[members[i]]->path;
     text += ")";
@@ -289,16 +334,17 @@ class Flattener {
       v.start = s.value;
       v.has_start = true;
       v.fixed = s.fixed;
-      v.start_where = s.where;
+      v.start_where = std::make_shared<const Location>(s.where);
     }
   }
 
   const Overrides& ov_;
   FlatSystem flat_;
   std::vector<bool> var_seen_, param_seen_;
-  std::vector<std::vector<PortRef>> connections_;
+  std::vector<PortRef> refs_;      // every connection set's ports, set after set
+  std::vector<size_t> set_begin_;  // set k is refs_[set_begin_[k] .. set_begin_[k + 1])
   std::vector<const model::Port*> ports_;
-  std::unordered_map<const sym::Node*, int> port_id_;
+  std::vector<int> port_id_;  // by node id of a port's across variable: index into ports_, or -1
   UnionFind uf_;
 };
 

@@ -216,7 +216,7 @@ const Port* Component::FindPort(std::string_view local) const {
 }
 
 Component* Component::FindChild(std::string_view local) const {
-  auto it = child_index_.find(context_.Qualify(local));
+  auto it = child_index_.find(local);
   return it == child_index_.end() ? nullptr : it->second;
 }
 
@@ -234,7 +234,14 @@ Component& Component::AddChild(const Registry& registry, const std::string& loca
 }
 
 Component& Component::AdoptChild(std::unique_ptr<Component> child) {
-  child_index_.emplace(child->instance(), child.get());
+  // Found by the local name that Qualify() turns into its instance name (a child whose name
+  // does not start with this component's prefix cannot be found, as with a qualified key).
+  const std::string_view name = child->instance();
+  if (instance_.empty()) {
+    child_index_.emplace(name, child.get());
+  } else if (name.size() > instance_.size() && name.starts_with(instance_) && name[instance_.size()] == '.') {
+    child_index_.emplace(name.substr(instance_.size() + 1), child.get());
+  }
   children_.push_back(std::move(child));
   return *children_.back();
 }

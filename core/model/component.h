@@ -258,8 +258,9 @@ class Component {
   std::vector<DiscreteEquation> discrete_equations_;
   std::vector<ConnectionSpec> connections_;
   std::vector<std::unique_ptr<Component>> children_;
-  // Qualified instance name -> child, so resolving a port path costs O(1) per segment.
-  std::unordered_map<std::string, Component*> child_index_;
+  // Local name -> child, so resolving a port path costs O(1) per segment with no string built.
+  // The key views the tail of the child's own instance name, which lives as long as the child.
+  std::unordered_map<std::string_view, Component*> child_index_;
   std::map<std::string, bool> structural_used_;
 
  public:

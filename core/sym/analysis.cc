@@ -1,6 +1,8 @@
 // core/sym/analysis.cc: evaluation, differentiation, substitution and solve-for on the DAG. Every
 // traversal is an explicit-stack post-order with a memo, so long chains never overflow the stack and
 // shared subexpressions are visited once.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <unordered_map>
 #include <unordered_set>
@@ -13,19 +15,82 @@ namespace netdae::sym {
 
 namespace {
 
+// A stack whose first N entries live inline. The traversals below run millions of times on single
+// equations of a few dozen nodes (the sorter's incidence, solvability and solve-for), and a heap
+// allocation per call made them allocation-bound.
+template <class T, size_t N>
+class InlineStack {
+ public:
+  InlineStack() = default;
+  explicit InlineStack(const T& first) { push_back(first); }
+  InlineStack(const InlineStack&) = delete;
+  InlineStack& operator=(const InlineStack&) = delete;
+
+  void push_back(const T& x) {
+    if (size_ == capacity_) Spill();
+    data_[size_++] = x;
+  }
+  template <class... A>
+  void emplace_back(A&&... a) {
+    push_back(T{std::forward<A>(a)...});
+  }
+  T& back() { return data_[size_ - 1]; }
+  void pop_back() { --size_; }
+  bool empty() const { return size_ == 0; }
+
+ private:
+  void Spill() {
+    if (data_ == inline_.data()) heap_.assign(inline_.begin(), inline_.end());
+    heap_.resize(2 * capacity_);
+    data_ = heap_.data();
+    capacity_ = heap_.size();
+  }
+  std::array<T, N> inline_{};
+  std::vector<T> heap_;
+  T* data_ = inline_.data();
+  size_t size_ = 0;
+  size_t capacity_ = N;
+};
+
+// A visited set for one traversal: a flat array searched linearly while small (an equation has a
+// few dozen nodes), a hash set beyond that.
+class SeenSet {
+ public:
+  SeenSet() = default;
+  explicit SeenSet(const Node* first) { Insert(first); }
+  bool Insert(const Node* n) {
+    if (big_.empty()) {
+      for (size_t i = 0; i < size_; ++i)
+        if (small_[i] == n) return false;
+      if (size_ < small_.size()) {
+        small_[size_++] = n;
+        return true;
+      }
+      big_.insert(small_.begin(), small_.end());
+    }
+    return big_.insert(n).second;
+  }
+
+ private:
+  std::array<const Node*, 48> small_{};
+  size_t size_ = 0;
+  std::unordered_set<const Node*> big_;
+};
+
+using NodeStack = InlineStack<const Node*, 64>;
+using VisitStack = InlineStack<std::pair<const Node*, int>, 64>;  // node, next argument to visit
+
 // Nodes reachable from root, children before parents, each once.
 std::vector<const Node*> PostOrder(const Node* root) {
   std::vector<const Node*> order;
   if (!root) return order;
-  std::unordered_set<const Node*> seen;
-  std::vector<std::pair<const Node*, int>> stack;
-  stack.emplace_back(root, 0);
-  seen.insert(root);
+  SeenSet seen(root);
+  VisitStack stack({root, 0});
   while (!stack.empty()) {
     auto& [n, next] = stack.back();
     if (next < n->nargs) {
       const Node* c = n->args[next++];
-      if (seen.insert(c).second) stack.emplace_back(c, 0);
+      if (seen.Insert(c)) stack.emplace_back(c, 0);
     } else {
       order.push_back(n);
       stack.pop_back();
@@ -211,15 +276,14 @@ Expr Diff(const Expr& e, DiffMode mode, const Node* wrt) {
   // Post-order that does not descend below der() or pre(): their operand is not an occurrence.
   std::vector<const Node*> order;
   {
-    std::unordered_set<const Node*> seen;
-    std::vector<std::pair<const Node*, int>> stack{{e.node(), 0}};
-    seen.insert(e.node());
+    SeenSet seen(e.node());
+    VisitStack stack({e.node(), 0});
     while (!stack.empty()) {
       auto& [n, next] = stack.back();
       const bool leaf = n->op == Op::kDer || n->op == Op::kPre;
       if (!leaf && next < n->nargs) {
         const Node* c = n->args[next++];
-        if (seen.insert(c).second) stack.emplace_back(c, 0);
+        if (seen.Insert(c)) stack.emplace_back(c, 0);
       } else {
         order.push_back(n);
         stack.pop_back();
@@ -249,14 +313,14 @@ Expr PreOf(const Expr& a);
 // Post-order that optionally does not descend below der() and pre().
 std::vector<const Node*> PostOrderOpaque(const Node* root, bool opaque_der) {
   std::vector<const Node*> order;
-  std::unordered_set<const Node*> seen{root};
-  std::vector<std::pair<const Node*, int>> stack{{root, 0}};
+  SeenSet seen(root);
+  VisitStack stack({root, 0});
   while (!stack.empty()) {
     auto& [n, next] = stack.back();
     const bool leaf = opaque_der && (n->op == Op::kDer || n->op == Op::kPre);
     if (!leaf && next < n->nargs) {
       const Node* c = n->args[next++];
-      if (seen.insert(c).second) stack.emplace_back(c, 0);
+      if (seen.Insert(c)) stack.emplace_back(c, 0);
     } else {
       order.push_back(n);
       stack.pop_back();
@@ -317,6 +381,13 @@ Expr Substitute(const Expr& e, const std::unordered_map<const Node*, Expr>& map)
   return SubstituteImpl(e, map, false);
 }
 
+Substituter::Substituter(const std::unordered_map<const Node*, Expr>& map) : map_(map) {
+  uint32_t max_id = 0;
+  for (const auto& [n, e] : map_) max_id = std::max(max_id, n->id);
+  if (!map_.empty()) is_key_.assign(static_cast<size_t>(max_id) + 1, 0);
+  for (const auto& [n, e] : map_) is_key_[n->id] = 1;
+}
+
 void Substituter::Remember(const Node* n, const Expr& e) {
   if (n->id >= done_.size()) {
     const size_t size = std::max<size_t>(n->id + 1, 2 * done_.size());
@@ -330,12 +401,13 @@ void Substituter::Remember(const Node* n, const Expr& e) {
 Expr Substituter::operator()(const Expr& e) {
   if (e.IsBare()) return e;
   if (Known(e.node())) return memo_[e.node()->id];
-  // Post-order over the nodes not yet in the memo.
-  std::vector<std::pair<const Node*, int>> stack{{e.node(), 0}};
-  std::vector<Expr> args;
+  // Post-order over the nodes not yet in the memo (stack_ and args_ are reused across calls).
+  std::vector<std::pair<const Node*, int>>& stack = stack_;
+  std::vector<Expr>& args = args_;
+  stack.assign(1, {e.node(), 0});
   while (!stack.empty()) {
     auto& [n, next] = stack.back();
-    if (next == 0) {
+    if (next == 0 && MaybeKey(n)) {
       if (auto it = map_.find(n); it != map_.end()) {
         Remember(n, it->second);
         stack.pop_back();
@@ -374,38 +446,10 @@ bool Depends(const Expr& e, const Expr& v) {
   return false;
 }
 
-namespace {
-
-// A visited set for one traversal: a flat array searched linearly while small (an equation has a
-// few dozen nodes), a hash set beyond that. Traversals of single equations run millions of times
-// in the sorter, and a hash set per call made them allocation-bound.
-class SeenSet {
- public:
-  bool Insert(const Node* n) {
-    if (big_.empty()) {
-      for (const Node* m : small_)
-        if (m == n) return false;
-      if (small_.size() < 48) {
-        small_.push_back(n);
-        return true;
-      }
-      big_.insert(small_.begin(), small_.end());
-    }
-    return big_.insert(n).second;
-  }
-
- private:
-  std::vector<const Node*> small_;
-  std::unordered_set<const Node*> big_;
-};
-
-}  // namespace
-
 void CollectUnknowns(const Expr& e, std::vector<const Node*>& out) {
   if (e.IsBare()) return;
-  SeenSet seen;
-  std::vector<const Node*> stack{e.node()};
-  seen.Insert(e.node());
+  SeenSet seen(e.node());
+  NodeStack stack(e.node());
   while (!stack.empty()) {
     const Node* n = stack.back();
     stack.pop_back();
@@ -427,15 +471,14 @@ bool IsAffine(const Node* f, const Node* v, std::unordered_map<const Node*, int>
   // memo: 0 = free of v, 1 = affine in v, 2 = not affine
   std::vector<const Node*> order;
   {
-    std::unordered_set<const Node*> seen;
-    std::vector<std::pair<const Node*, int>> stack{{f, 0}};
-    seen.insert(f);
+    SeenSet seen(f);
+    VisitStack stack({f, 0});
     while (!stack.empty()) {
       auto& [n, next] = stack.back();
       const bool leaf = n->op == Op::kDer || n->op == Op::kPre;
       if (!leaf && next < n->nargs) {
         const Node* c = n->args[next++];
-        if (seen.insert(c).second) stack.emplace_back(c, 0);
+        if (seen.Insert(c)) stack.emplace_back(c, 0);
       } else {
         order.push_back(n);
         stack.pop_back();
@@ -581,10 +624,23 @@ bool SplitLinear(const Expr& f, const Node* v, Expr& a, Expr& b, int depth) {
 }  // namespace
 
 SolveResult SolveFor(const Equation& eq, const Expr& v) {
-  const Expr f = eq.Residual();
-  {
+  if (!v.IsBare()) {
+    // The residual's split from its two sides when it is their plain difference: the sorter
+    // solves 10^6 equations, and building each one's residual node only to split it interned a
+    // node per equation.
     Expr a, b;
-    if (!v.IsBare() && SplitLinear(f, v.node(), a, b, 0) && !a.IsConstant(0.0)) {
+    bool split;
+    if (eq.ResidualIsDifference()) {
+      Expr a0, b0, a1, b1;
+      split = SplitLinear(eq.Lhs(), v.node(), a0, b0, 1) && SplitLinear(eq.Rhs(), v.node(), a1, b1, 1);
+      if (split) {
+        a = a0 - a1;
+        b = b0 - b1;
+      }
+    } else {
+      split = SplitLinear(eq.Residual(), v.node(), a, b, 0);
+    }
+    if (split && !a.IsConstant(0.0)) {
       // a free of v by construction (it is built from factors free of v).
       SolveResult fast;
       fast.ok = true;
@@ -593,6 +649,7 @@ SolveResult SolveFor(const Equation& eq, const Expr& v) {
       return fast;
     }
   }
+  const Expr f = eq.Residual();
   SolveResult r = LinearCoefficient(f, v);
   if (!r.ok) return r;
   std::unordered_map<const Node*, Expr> zero{{v.node(), Expr(0.0)}};

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 
 #include "core/base/error.h"
@@ -140,6 +141,10 @@ size_t Context::KeyHash::operator()(const Key& k) const {
   return static_cast<size_t>(h);
 }
 
+uint64_t Context::HashOf(const Node& n) {
+  return KeyHash{}(Key{n.op, n.index, n.value, {n.args[0], n.args[1], n.args[2]}});
+}
+
 const Node* Context::Intern(Op op, int32_t index, double value, const Node* a0, const Node* a1,
                             const Node* a2) {
   if (value == 0.0) value = 0.0;  // -0.0 and 0.0 are one constant
@@ -147,41 +152,47 @@ const Node* Context::Intern(Op op, int32_t index, double value, const Node* a0, 
   if (std::isnan(value)) value = std::numeric_limits<double>::quiet_NaN();
   const Key key{op, index, value, {a0, a1, a2}};
   const uint64_t h = KeyHash{}(key);
+  const uint32_t tag = static_cast<uint32_t>(h >> 32);
   const size_t mask = table_.size() - 1;
   size_t at = static_cast<size_t>(h) & mask;
-  for (; table_[at].node != nullptr; at = (at + 1) & mask) {
-    const Node* c = table_[at].node;
-    if (table_[at].hash == h && c->op == op && c->index == index &&
-        std::bit_cast<uint64_t>(c->value) == std::bit_cast<uint64_t>(value) && c->args[0] == a0 &&
-        c->args[1] == a1 && c->args[2] == a2)
+  for (; table_[at].id_plus_one != 0; at = (at + 1) & mask) {
+    if (table_[at].tag != tag) continue;
+    const Node* c = NodeAt(table_[at].id_plus_one - 1);
+    if (c->op == op && c->index == index && std::bit_cast<uint64_t>(c->value) == std::bit_cast<uint64_t>(value) &&
+        c->args[0] == a0 && c->args[1] == a1 && c->args[2] == a2)
       return c;
   }
-  Node n{};
+  NETDAE_CHECK(num_nodes_ < std::numeric_limits<uint32_t>::max());
+  if ((num_nodes_ & (kChunkSize - 1)) == 0) chunks_.push_back(std::make_unique_for_overwrite<Node[]>(kChunkSize));
+  const uint32_t id = static_cast<uint32_t>(num_nodes_++);
+  Node& n = chunks_.back()[id & (kChunkSize - 1)];
+  n = Node{};
   n.op = op;
   n.nargs = static_cast<uint8_t>(Arity(op));
   n.index = index;
-  n.id = static_cast<uint32_t>(nodes_.size());
+  n.id = id;
   n.value = value;
   n.args[0] = a0;
   n.args[1] = a1;
   n.args[2] = a2;
   n.ctx = this;
-  nodes_.push_back(n);
-  const Node* p = &nodes_.back();
-  table_[at] = {h, p};
+  table_[at] = {tag, id + 1};
   if (2 * ++table_used_ > table_.size()) Grow();
-  return p;
+  return &n;
 }
 
 void Context::Grow() {
-  std::vector<Slot> old(table_.size() * 2);
-  old.swap(table_);
+  // Re-inserting in id order reads the nodes sequentially; the slots' tags are not enough to
+  // place a node, so its hash is recomputed from its fields.
+  const size_t size = table_.size() * 2;
+  std::vector<Slot>().swap(table_);  // the old slots are not needed: free them before allocating
+  table_.assign(size, Slot{});
   const size_t mask = table_.size() - 1;
-  for (const Slot& s : old) {
-    if (s.node == nullptr) continue;
-    size_t at = static_cast<size_t>(s.hash) & mask;
-    while (table_[at].node != nullptr) at = (at + 1) & mask;
-    table_[at] = s;
+  for (uint32_t id = 0; id < num_nodes_; ++id) {
+    const uint64_t h = HashOf(*NodeAt(id));
+    size_t at = static_cast<size_t>(h) & mask;
+    while (table_[at].id_plus_one != 0) at = (at + 1) & mask;
+    table_[at] = {static_cast<uint32_t>(h >> 32), id + 1};
   }
 }
 
@@ -192,36 +203,60 @@ const Node* Context::Lift(const Expr& e) {
 
 Expr Context::Constant(double v) { return Expr(Intern(Op::kConst, 0, v, nullptr, nullptr, nullptr)); }
 
+int Context::NameIndex::Find(std::string_view name, const std::vector<std::string>& names) const {
+  const uint64_t h = std::hash<std::string_view>{}(name);
+  const uint32_t tag = static_cast<uint32_t>(h >> 32);
+  const size_t mask = slots_.size() - 1;
+  for (size_t at = static_cast<size_t>(h) & mask; slots_[at].index >= 0; at = (at + 1) & mask)
+    if (slots_[at].tag == tag && names[slots_[at].index] == name) return slots_[at].index;
+  return -1;
+}
+
+void Context::NameIndex::Insert(int index, const std::vector<std::string>& names) {
+  if (2 * (used_ + 1) > slots_.size()) {
+    // Double and re-place every name (the slots keep only the high half of each hash).
+    const size_t size = 2 * slots_.size();
+    std::vector<Slot>().swap(slots_);
+    slots_.assign(size, Slot{});
+    used_ = 0;
+    for (int i = 0; i < index; ++i) Insert(i, names);
+  }
+  const uint64_t h = std::hash<std::string_view>{}(names[index]);
+  const size_t mask = slots_.size() - 1;
+  size_t at = static_cast<size_t>(h) & mask;
+  while (slots_[at].index >= 0) at = (at + 1) & mask;
+  slots_[at] = {static_cast<uint32_t>(h >> 32), index};
+  ++used_;
+}
+
 Expr Context::Parameter(const std::string& name) {
-  auto it = param_index_.find(name);
-  if (it != param_index_.end()) return Expr(param_nodes_[it->second]);
+  if (const int i = param_index_.Find(name, param_names_); i >= 0) return Expr(param_nodes_[i]);
   const int idx = static_cast<int>(param_names_.size());
   const Node* n = Intern(Op::kParam, idx, 0.0, nullptr, nullptr, nullptr);
   param_names_.push_back(name);
   param_nodes_.push_back(n);
-  param_index_.emplace(name, idx);
+  param_index_.Insert(idx, param_names_);
   return Expr(n);
 }
 
 Expr Context::Variable(const std::string& name) {
-  auto it = var_index_.find(name);
-  if (it != var_index_.end()) return Expr(var_nodes_[it->second]);
+  if (const int i = var_index_.Find(name, var_names_); i >= 0) return Expr(var_nodes_[i]);
   const int idx = static_cast<int>(var_names_.size());
   const Node* n = Intern(Op::kVar, idx, 0.0, nullptr, nullptr, nullptr);
   var_names_.push_back(name);
   var_nodes_.push_back(n);
-  var_index_.emplace(name, idx);
+  var_index_.Insert(idx, var_names_);
   return Expr(n);
 }
 
 Expr Context::FindVariable(const std::string& name) const {
-  auto it = var_index_.find(name);
-  return it == var_index_.end() ? Expr() : Expr(var_nodes_[it->second]);
+  const int i = var_index_.Find(name, var_names_);
+  return i < 0 ? Expr() : Expr(var_nodes_[i]);
 }
 
 Expr Context::FindParameter(const std::string& name) const {
-  auto it = param_index_.find(name);
-  return it == param_index_.end() ? Expr() : Expr(param_nodes_[it->second]);
+  const int i = param_index_.Find(name, param_names_);
+  return i < 0 ? Expr() : Expr(param_nodes_[i]);
 }
 
 Expr Context::Time() { return Expr(Intern(Op::kTime, 0, 0.0, nullptr, nullptr, nullptr)); }
@@ -254,6 +289,11 @@ Equation Expr::operator==(const Expr& rhs) const {
 Expr Equation::Lhs() const { return Expr(lhs); }
 Expr Equation::Rhs() const { return Expr(rhs); }
 Expr Equation::Residual() const { return Expr(lhs) - Expr(rhs); }
+
+bool Equation::ResidualIsDifference() const {
+  // The cases in which operator- simplifies, conservatively: constants, equal sides, a negation.
+  return lhs && rhs && lhs->op != Op::kConst && rhs->op != Op::kConst && lhs != rhs && rhs->op != Op::kNeg;
+}
 
 // ---- builders ---------------------------------------------------------------------------------
 

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -106,6 +105,9 @@ struct Equation {
   Expr Rhs() const;
   /// lhs - rhs.
   Expr Residual() const;
+  /// True if Residual() is the node lhs - rhs itself (no simplification applies), so a pass over
+  /// lhs and then rhs (negated) sees the residual's terms in order without building it.
+  bool ResidualIsDifference() const;
 };
 
 /// A handle to an expression. A bare number converts implicitly and is interned in the Context
@@ -190,7 +192,7 @@ class Context {
   int NumTables2D() const { return static_cast<int>(tables2d_.size()); }
 
   /// Number of nodes created so far.
-  size_t NumNodes() const { return nodes_.size(); }
+  size_t NumNodes() const { return num_nodes_; }
 
   /// Interns a node without simplification (used by the builders in expr.cc).
   const Node* Intern(Op op, int32_t index, double value, const Node* a0, const Node* a1,
@@ -209,21 +211,45 @@ class Context {
   struct KeyHash {
     size_t operator()(const Key& k) const;
   };
-  // The intern table: open addressing with linear probing over (hash, node) slots, a power of two
-  // in size and at most half full. A node's fields are its key, so no key is stored twice; a lookup
-  // touches one or two adjacent slots instead of a bucket list (flattening a 10^5-node chain does
-  // tens of millions of lookups).
+  // The intern table: open addressing with linear probing, a power of two in size and at most
+  // half full. A slot holds a node's id (plus one; 0 is empty) and the high half of its hash, so
+  // a probe compares 8-byte slots and reads a node only when the tags agree; a node's fields are
+  // its key, so no key is stored twice. Flattening and sorting a 10^5-node chain do tens of
+  // millions of lookups in a table of millions of slots.
   struct Slot {
-    uint64_t hash = 0;
-    const Node* node = nullptr;
+    uint32_t tag = 0;
+    uint32_t id_plus_one = 0;
   };
+  // Nodes live in fixed-size chunks that never move (an Expr points into them), found by id.
+  static constexpr int kChunkBits = 14;
+  static constexpr size_t kChunkSize = size_t{1} << kChunkBits;
+  const Node* NodeAt(uint32_t id) const { return &chunks_[id >> kChunkBits][id & (kChunkSize - 1)]; }
+  static uint64_t HashOf(const Node& n);
   void Grow();
-  std::deque<Node> nodes_;
+  std::vector<std::unique_ptr<Node[]>> chunks_;
+  size_t num_nodes_ = 0;
   std::vector<Slot> table_;
   size_t table_used_ = 0;
   std::vector<std::string> var_names_, param_names_;
   std::vector<const Node*> var_nodes_, param_nodes_;
-  std::unordered_map<std::string, int> var_index_, param_index_;
+  // Name -> index into var_names_ or param_names_: open addressing over (hash tag, index) slots,
+  // so each name is stored once (in the names array) and a lookup builds nothing.
+  class NameIndex {
+   public:
+    /// The index of `name`, or -1.
+    int Find(std::string_view name, const std::vector<std::string>& names) const;
+    /// Adds names[index] (not yet present).
+    void Insert(int index, const std::vector<std::string>& names);
+
+   private:
+    struct Slot {
+      uint32_t tag = 0;
+      int32_t index = -1;  // -1: empty
+    };
+    std::vector<Slot> slots_ = std::vector<Slot>(64);
+    size_t used_ = 0;
+  };
+  NameIndex var_index_, param_index_;
   std::vector<Table1D> tables1d_;
   std::vector<Table2D> tables2d_;
 };
@@ -304,15 +330,21 @@ Expr Substitute(const Expr& e, const std::unordered_map<const Node*, Expr>& map)
 /// (a connection's variables, a parameter product) is rebuilt once. `map` must outlive it.
 class Substituter {
  public:
-  explicit Substituter(const std::unordered_map<const Node*, Expr>& map) : map_(map) {}
+  explicit Substituter(const std::unordered_map<const Node*, Expr>& map);
   Expr operator()(const Expr& e);
 
  private:
   bool Known(const Node* n) const { return n->id < done_.size() && done_[n->id]; }
+  // Whether a node may be a key of map_: one byte per node id, so the hash lookup is made only
+  // for the (few) nodes that are replaced.
+  bool MaybeKey(const Node* n) const { return n->id < is_key_.size() && is_key_[n->id]; }
   void Remember(const Node* n, const Expr& e);
   const std::unordered_map<const Node*, Expr>& map_;
   std::vector<Expr> memo_;     // by node id, valid where done_
   std::vector<uint8_t> done_;
+  std::vector<uint8_t> is_key_;
+  std::vector<std::pair<const Node*, int>> stack_;  // scratch of operator(), kept for its capacity
+  std::vector<Expr> args_;
 };
 
 /// True if `v` (a kVar or kDer node) occurs in `e`.

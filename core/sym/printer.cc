@@ -118,7 +118,7 @@ class Printer {
   }
 
   void Call(std::string name, const Node* n) {
-    Seq s;
+    Seq& s = Fresh();
     s.Text(std::move(name) + "(");
     for (int i = 0; i < n->nargs; ++i) {
       if (i) s.Text(", ");
@@ -130,7 +130,7 @@ class Printer {
 
   void Expand(const Node* n, std::string& out) {
     const Context& ctx = *n->ctx;
-    Seq s;
+    Seq& s = Fresh();
     switch (n->op) {
       case Op::kConst: out += Number(n->value); return;
       case Op::kParam: out += ctx.ParameterName(n->index); return;
@@ -215,7 +215,15 @@ class Printer {
     Push(s);
   }
 
+  // One node's pieces at a time (Expand does not recurse), kept for its capacity: a vector per
+  // printed node was the printer's most frequent allocation.
+  Seq& Fresh() {
+    seq_.items.clear();
+    return seq_;
+  }
+
   std::vector<Piece> stack_;
+  Seq seq_;
 };
 
 }  // namespace

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
-#include <unordered_set>
+#include <string_view>
 
 #include "core/base/error.h"
 
@@ -18,39 +18,50 @@ using sym::Expr;
 using sym::Node;
 using sym::Op;
 
-// True if `e` contains no variables (only constants and parameters): constant in time. Memoized
-// by node id: Decompose asks it of every subexpression of every equation.
+// True if `e` contains no variables (only constants and parameters): constant in time; time,
+// initial() and pre() also make an expression non-constant. Memoized by node id: Decompose asks
+// it of every subexpression of every equation, so each node is classified once, from its
+// arguments' classes.
 class ParameterOnlyCache {
  public:
   bool operator()(const Expr& e) {
     if (e.IsBare()) return true;
-    const uint32_t id = e.node()->id;
-    if (id >= known_.size()) known_.resize(std::max<size_t>(id + 1, 2 * known_.size()), -1);
-    if (known_[id] < 0) known_[id] = Compute(e) ? 1 : 0;
-    return known_[id] == 1;
+    const Node* root = e.node();
+    if (Get(root) < 0) Classify(root);
+    return Get(root) == 1;
   }
 
  private:
-  static bool Compute(const Expr& e);
-  std::vector<int8_t> known_;
-};
-
-bool ParameterOnlyCache::Compute(const Expr& e) {
-  std::vector<const Node*> u;
-  sym::CollectUnknowns(e, u);
-  if (!u.empty()) return false;
-  // time, initial() and pre() also make an expression non-constant.
-  std::vector<const Node*> stack{e.node()};
-  std::unordered_set<const Node*> seen;
-  while (!stack.empty()) {
-    const Node* n = stack.back();
-    stack.pop_back();
-    if (n->op == Op::kTime || n->op == Op::kInitial || n->op == Op::kPre) return false;
-    for (int i = 0; i < n->nargs; ++i)
-      if (seen.insert(n->args[i]).second) stack.push_back(n->args[i]);
+  int8_t Get(const Node* n) const { return n->id < known_.size() ? known_[n->id] : -1; }
+  void Set(const Node* n, bool v) {
+    if (n->id >= known_.size()) known_.resize(std::max<size_t>(n->id + 1, 2 * known_.size()), -1);
+    known_[n->id] = v ? 1 : 0;
   }
-  return true;
-}
+  void Classify(const Node* root) {
+    stack_.assign(1, {root, 0});
+    while (!stack_.empty()) {
+      auto& [n, next] = stack_.back();
+      const Op op = n->op;
+      if (op == Op::kVar || op == Op::kDer || op == Op::kPre || op == Op::kTime || op == Op::kInitial) {
+        Set(n, false);
+        stack_.pop_back();
+        continue;
+      }
+      if (next < n->nargs) {
+        const Node* c = n->args[next++];
+        if (Get(c) < 0) stack_.emplace_back(c, 0);
+        continue;
+      }
+      bool constant = true;
+      for (int i = 0; i < n->nargs; ++i) constant = constant && Get(n->args[i]) == 1;
+      const Node* done = n;
+      stack_.pop_back();
+      Set(done, constant);
+    }
+  }
+  std::vector<int8_t> known_;  // by node id: -1 unknown, 0 no, 1 yes
+  std::vector<std::pair<const Node*, int>> stack_;
+};
 
 // residual = sum coef_i * var_i + constant, with coefficients and constant parameter-only.
 struct AffineForm {
@@ -90,6 +101,18 @@ bool Decompose(const Expr& e, const Expr& factor, AffineForm& out, int depth, Pa
       return false;
     default: return false;
   }
+}
+
+// Decompose of the equation's residual lhs - rhs. When the residual is the plain difference
+// node, its two sides are decomposed directly (the same terms in the same order) instead of
+// building 10^6 residual nodes that nothing else uses.
+bool DecomposeEquation(const sym::Equation& eq, AffineForm& out, ParameterOnlyCache& parameter_only) {
+  if (!eq.ResidualIsDifference()) return Decompose(eq.Residual(), Expr(1.0), out, 0, parameter_only);
+  if (parameter_only(eq.Lhs()) && parameter_only(eq.Rhs())) {
+    out.constant = eq.Residual();
+    return true;
+  }
+  return Decompose(eq.Lhs(), Expr(1.0), out, 1, parameter_only) && Decompose(eq.Rhs(), Expr(-1.0), out, 1, parameter_only);
 }
 
 class AliasSets {
@@ -201,8 +224,9 @@ std::vector<int> KeepScores(const flatten::FlatSystem& flat) {
     const auto& v = flat.variables[i];
     if (v.fixed) score[i] |= 4;
     if (v.has_start) score[i] |= 2;
-    const std::string local = v.component.empty() ? v.name : v.name.substr(v.component.size() + 1);
-    if (local.find('.') == std::string::npos) score[i] |= 1;
+    const std::string_view name = v.name;
+    const std::string_view local = v.component.empty() ? name : name.substr(v.component.size() + 1);
+    if (local.find('.') == std::string_view::npos) score[i] |= 1;
   }
   return score;
 }
@@ -259,7 +283,7 @@ void CheckFixedStarts(const flatten::FlatSystem& flat, AliasSets& sets) {
             << (offset != 0.0 ? " + " + sym::ToString(a.offset) : std::string()) << ")";
     }
     msg << "; remove one of them or make it a guess ({\"value\": ..., \"fixed\": false})";
-    throw Error(msg.str(), fv.start_where);
+    throw Error(msg.str(), fv.start_where ? *fv.start_where : Location{});
   };
   for (const Node* v : sets.linked()) visit(v);
   // Then each kept variable that a fixed start reached (an eliminated variable's start is the one
@@ -281,7 +305,7 @@ AliasResult EliminateAliases(const flatten::FlatSystem& flat) {
   ParameterOnlyCache parameter_only;
   for (size_t i = 0; i < flat.equations.size(); ++i) {
     AffineForm f;
-    if (!Decompose(flat.equations[i].eq.Residual(), Expr(1.0), f, 0, parameter_only)) continue;
+    if (!DecomposeEquation(flat.equations[i].eq, f, parameter_only)) continue;
     if (sets.Absorb(f)) {
       absorbed[i] = 1;
       ++out.removed_equations;

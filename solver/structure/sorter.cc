@@ -25,27 +25,25 @@ using sym::Expr;
 using sym::Node;
 using sym::Op;
 
-// The unknowns of the structural problem: kVar and kDer nodes, with derivative links.
+// The unknowns of the structural problem: kVar and kDer nodes, with derivative links. The index
+// of a node is kept in an array by node id (ids are dense within the Context).
 class UnknownIndex {
  public:
   explicit UnknownIndex(sym::Context& ctx) : ctx_(ctx) {}
 
   int Of(const Node* n) {
-    auto it = index_.find(n);
-    if (it != index_.end()) return it->second;
+    if (const int i = Find(n); i >= 0) return i;
     int base = -1;
     if (n->op == Op::kDer) base = Of(n->args[0]);  // der(x) needs x indexed first
     const int i = static_cast<int>(nodes_.size());
     nodes_.push_back(n);
-    index_.emplace(n, i);
+    if (n->id >= index_.size()) index_.resize(std::max<size_t>(n->id + 1, ctx_.NumNodes()), -1);
+    index_[n->id] = i;
     derivative_.push_back(kUnmatched);
     if (base >= 0) derivative_[base] = i;
     return i;
   }
-  int Find(const Node* n) const {
-    auto it = index_.find(n);
-    return it == index_.end() ? -1 : it->second;
-  }
+  int Find(const Node* n) const { return n->id < index_.size() ? index_[n->id] : -1; }
   // Registers a variable created by Pantelides as der(nodes[base]).
   void AddDerivative(int base) {
     const Node* d = ctx_.Intern(Op::kDer, 0, 0.0, nodes_[base], nullptr, nullptr);
@@ -58,12 +56,15 @@ class UnknownIndex {
   sym::Context& ctx_;
   std::vector<const Node*> nodes_;
   std::vector<int> derivative_;
-  std::unordered_map<const Node*, int> index_;
+  std::vector<int> index_;  // by node id; -1 for a node that is not an unknown
 };
 
-// The continuous unknowns of an equation: discrete variables are known between events.
-std::vector<int> UnknownsOf(const sym::Equation& eq, UnknownIndex& idx, const flatten::FlatSystem& flat) {
-  std::vector<const Node*> u;
+// The continuous unknowns of an equation: discrete variables are known between events. `scratch`
+// is reused across calls for its capacity.
+std::vector<int> UnknownsOf(const sym::Equation& eq, UnknownIndex& idx, const flatten::FlatSystem& flat,
+                            std::vector<const Node*>& scratch) {
+  std::vector<const Node*>& u = scratch;
+  u.clear();
   sym::CollectUnknowns(Expr(eq.lhs), u);
   sym::CollectUnknowns(Expr(eq.rhs), u);
   std::vector<int> out;
@@ -130,7 +131,7 @@ class Sorter {
     // Structural problem over the remaining equations.
     std::vector<std::vector<int>> rows;
     rows.reserve(s_.equations.size());
-    for (const auto& e : s_.equations) rows.push_back(UnknownsOf(e.eq, idx_, flat_));
+    for (const auto& e : s_.equations) rows.push_back(UnknownsOf(e.eq, idx_, flat_, scratch_));
     const int n_vars = static_cast<int>(idx_.nodes().size());
     BipartiteGraph graph(n_vars, rows);
 
@@ -166,7 +167,7 @@ class Sorter {
     for (size_t k = 0; k < s_.equations.size(); ++k) {
       // The incidence of the original equations is already known; only the differentiated ones
       // Pantelides added need collecting.
-      std::vector<int> r = k < rows.size() ? std::move(rows[k]) : UnknownsOf(s_.equations[k].eq, idx_, flat_);
+      std::vector<int> r = k < rows.size() ? std::move(rows[k]) : UnknownsOf(s_.equations[k].eq, idx_, flat_, scratch_);
       r.erase(std::remove_if(r.begin(), r.end(), [&](int v) { return IsState(v); }), r.end());
       final_rows.push_back(std::move(r));
     }
@@ -187,12 +188,13 @@ class Sorter {
     }
 
     // States, in the order their variables were first met.
+    derivative_row_.assign(total_vars, -1);
     for (int v = 0; v < total_vars; ++v) {
       if (!IsState(v)) continue;
-      state_row_[v] = static_cast<int>(s_.unknowns.size());
+      derivative_row_[idx_.derivative()[v]] = static_cast<int>(s_.unknowns.size());
       s_.unknowns.push_back({idx_.nodes()[v], idx_.nodes()[idx_.derivative()[v]]});
-      derivative_row_[idx_.derivative()[v]] = state_row_[v];
     }
+    s_.statements.reserve(s_.equations.size() + s_.unknowns.size());
     s_.num_states = static_cast<int>(s_.unknowns.size());
     s_.stats.states = s_.num_states;
 
@@ -204,6 +206,11 @@ class Sorter {
 
  private:
   bool IsState(int v) const { return v < static_cast<int>(is_state_.size()) && is_state_[v]; }
+  // The state row whose derivative is unknown `v`, or -1.
+  int DerivativeRow(const Node* v) const {
+    const int i = idx_.Find(v);
+    return i >= 0 && i < static_cast<int>(derivative_row_.size()) ? derivative_row_[i] : -1;
+  }
 
   // A structurally singular system: the Dulmage-Mendelsohn parts of the system in which each
   // derivative chain counts as one unknown; the over-determined part is reported first, since
@@ -304,9 +311,7 @@ class Sorter {
   }
 
   int AlgebraicRow(const Node* v) {
-    const int i = idx_.Find(v);
-    auto it = derivative_row_.find(i);
-    if (it != derivative_row_.end()) return it->second;  // der(state) torn: its residual is the state's row
+    if (const int r = DerivativeRow(v); r >= 0) return r;  // der(state) torn: its residual is the state's row
     const int row = static_cast<int>(s_.unknowns.size());
     s_.unknowns.push_back({v, nullptr});
     return row;
@@ -320,11 +325,10 @@ class Sorter {
     st.equation = eq;
     s_.statements.push_back(st);
     ++s_.stats.explicit_assignments;
-    auto it = derivative_row_.find(idx_.Find(v));
-    if (it != derivative_row_.end()) {
+    if (const int row = DerivativeRow(v); row >= 0) {
       Statement r;
       r.kind = Statement::Kind::kStateResidual;
-      r.row = it->second;
+      r.row = row;
       r.equation = eq;
       s_.statements.push_back(r);
     }
@@ -389,8 +393,8 @@ class Sorter {
   BipartiteGraph final_;
   std::vector<uint8_t> solvable_;
   std::vector<uint8_t> is_state_;
-  std::unordered_map<int, int> state_row_;
-  std::unordered_map<int, int> derivative_row_;  // unknown index of der(state) -> state row
+  std::vector<int> derivative_row_;  // by unknown index: the state row of a der(state), else -1
+  std::vector<const Node*> scratch_;
 };
 
 }  // namespace

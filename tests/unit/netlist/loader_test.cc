@@ -51,8 +51,9 @@ TEST(NetlistLoader, FlywheelConvertsUnitsAndAppliesStarts) {
   EXPECT_TRUE(fw_w.has_start);
   EXPECT_TRUE(fw_w.fixed);
   EXPECT_NEAR(fw_w.start, 1800 * kRpm, 1e-12);
-  EXPECT_EQ(fw_w.start_where.pointer, "/components/fw/start/w");
-  EXPECT_EQ(fw_w.start_where.line, 12);
+  ASSERT_NE(fw_w.start_where, nullptr);
+  EXPECT_EQ(fw_w.start_where->pointer, "/components/fw/start/w");
+  EXPECT_EQ(fw_w.start_where->line, 12);
   const auto& load_w = Var(m, "load.w");
   EXPECT_TRUE(load_w.has_start);
   EXPECT_FALSE(load_w.fixed);
