@@ -128,6 +128,7 @@ struct Reporter {
     Send();
   }
   void Send() {
+    if (fd < 0) return;  // --no-fork: the row is read directly
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     row.max_rss_kb = ru.ru_maxrss;
@@ -201,6 +202,29 @@ void RunOnce(long n, long group, bool compile, Reporter& rep) {
   // The component tree, flat system, schedule and context are destroyed here, outside the timing.
 }
 
+/// All repetitions of one N; a failure is recorded in the row.
+void RunReps(long n, long group, int reps, bool compile, Reporter& rep) {
+  rep.row.n = n;
+  rep.row.reps = reps;
+  try {
+    for (int r = 0; r < reps; ++r) RunOnce(n, group, compile, rep);
+    rep.row.ok = 1;
+  } catch (const std::exception& e) {
+    std::snprintf(rep.row.error, sizeof rep.row.error, "%s", e.what());
+  }
+}
+
+/// Runs one N in this process (for heap profilers, which do not follow a fork): no time limit,
+/// and the peak RSS is the process's high-water mark so far.
+Row RunHere(long n, long group, int reps, bool compile) {
+  Reporter rep;
+  RunReps(n, group, reps, compile, rep);
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  rep.row.max_rss_kb = ru.ru_maxrss;
+  return rep.row;
+}
+
 /// Runs one N in a child process (killed after `timeout` s of wall time) and returns its row.
 Row RunChild(long n, long group, int reps, bool compile, int timeout) {
   int fd[2];
@@ -219,14 +243,7 @@ Row RunChild(long n, long group, int reps, bool compile, int timeout) {
     if (timeout > 0) alarm(static_cast<unsigned>(timeout));  // SIGALRM ends the child
     Reporter rep;
     rep.fd = fd[1];
-    rep.row.n = n;
-    rep.row.reps = reps;
-    try {
-      for (int r = 0; r < reps; ++r) RunOnce(n, group, compile, rep);
-      rep.row.ok = 1;
-    } catch (const std::exception& e) {
-      std::snprintf(rep.row.error, sizeof rep.row.error, "%s", e.what());
-    }
+    RunReps(n, group, reps, compile, rep);
     rep.Send();
     close(fd[1]);
     _exit(0);
@@ -308,6 +325,7 @@ int main(int argc, char** argv) {
   int reps_override = 0;
   long group = 0;
   int timeout = 180;
+  bool fork_each = true;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     auto next = [&]() -> const char* {
@@ -321,6 +339,8 @@ int main(int argc, char** argv) {
       compile = false;
     } else if (s == "--compile-max") {
       compile_max = std::atol(next());
+    } else if (s == "--no-fork") {
+      fork_each = false;
     } else if (s == "--group") {
       group = std::atol(next());
     } else if (s == "--reps") {
@@ -329,13 +349,15 @@ int main(int argc, char** argv) {
       timeout = std::atoi(next());
     } else if (s == "-h" || s == "--help") {
       std::printf(
-          "usage: sorter_scale [--no-compile] [--compile-max N] [--reps R] [--timeout S] [--group G] [N ...]\n"
+          "usage: sorter_scale [--no-compile] [--compile-max N] [--reps R] [--timeout S] [--no-fork] [--group G] [N ...]\n"
           "  N ...           chain sizes (default: 1000 10000 100000)\n"
           "  --compile-max N compile only chains of at most N nodes (default 20000; see docs/performance.md:\n"
           "                  the compiler's sparsity analysis needs memory quadratic in N on this chain)\n"
           "  --no-compile    time build, flatten and sort only\n"
           "  --reps R        repetitions per N (default: 5 for N <= 1e3, 3 for N <= 1e4, 1 above)\n"
           "  --timeout S     wall-time limit per N in s (default 180; 0: none); the stages done are reported\n"
+          "  --no-fork       run every N in this process (for heap profilers such as heaptrack, which\n"
+          "                  do not follow a fork): no time limit, RSS is the high-water mark so far\n"
           "  --group G       build the same chain as subsystems of G nodes each (a diagnostic: then no\n"
           "                  component has more than 2G children)\n");
       return 0;
@@ -375,7 +397,8 @@ int main(int argc, char** argv) {
   };
   for (long n : ns) {
     const int reps = reps_override > 0 ? reps_override : (n <= 1000 ? 5 : n <= 10000 ? 3 : 1);
-    const Row r = RunChild(n, group, reps, compile && n <= compile_max, timeout);
+    const bool compile_n = compile && n <= compile_max;
+    const Row r = fork_each ? RunChild(n, group, reps, compile_n, timeout) : RunHere(n, group, reps, compile_n);
     std::printf("%8ld %4d | %8s %8s %8s %8s %8s | %8s %8s %8s %8s %8s | ", r.n, reps, cell(r, 0, false).c_str(),
                 cell(r, 1, false).c_str(), cell(r, 2, false).c_str(), sum(r, false).c_str(), cell(r, 3, false).c_str(),
                 cell(r, 0, true).c_str(), cell(r, 1, true).c_str(), cell(r, 2, true).c_str(), sum(r, true).c_str(),
