@@ -843,6 +843,21 @@ int Instance::UpdateDiscrete(double t, const double* y, const double* yp) {
   return ApplyDiscreteEquations();
 }
 
+Instance::EventState Instance::SaveEventState() const {
+  EventState s;
+  for (const EventRelation& r : model_->relations_) s.modes.push_back(work_[r.mode_slot]);
+  for (const DiscreteVar& d : model_->discrete_) s.discrete.push_back(work_[d.slot]);
+  return s;
+}
+
+void Instance::RestoreEventState(const EventState& s) {
+  const CompiledModel& m = *model_;
+  for (size_t i = 0; i < m.relations_.size(); ++i) work_[m.relations_[i].mode_slot] = s.modes[i];
+  for (size_t k = 0; k < m.discrete_.size(); ++k) work_[m.discrete_[k].slot] = s.discrete[k];
+}
+
+void Instance::SetRelationMode(int i, double value) { work_[model_->relations_[i].mode_slot] = value; }
+
 std::vector<std::pair<double, double>> Instance::SampleTimes() const {
   std::vector<std::pair<double, double>> out;
   for (const auto& w : model_->when_)

@@ -182,6 +182,16 @@ class Instance final : public sim::DaeSystem {
   int FireWhenClauses(double t, double* y, const double* yp, const std::vector<char>& due, bool* reinit);
   /// Re-evaluates the discrete equations (v := value) at (t, y, yp); returns how many changed.
   int UpdateDiscrete(double t, const double* y, const double* yp);
+  /// The relations' modes and the discrete variables' values, so that an event iteration can try
+  /// modes and go back.
+  struct EventState {
+    std::vector<double> modes, discrete;
+    bool operator==(const EventState&) const = default;
+  };
+  EventState SaveEventState() const;
+  void RestoreEventState(const EventState& s);
+  /// Holds relation i at `value` (0 or 1) until the next UpdateModes.
+  void SetRelationMode(int i, double value);
   /// (start, interval) of each sampled clause (0, 0 for the others), in this run's parameters.
   std::vector<std::pair<double, double>> SampleTimes() const;
   /// Current value of discrete variable k (as in model().discrete()).

@@ -6,6 +6,7 @@
 #include "solver/run/initializer.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -237,36 +238,108 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
       compile::Instance& i;
       ~Reset() { i.SetKeepTies(false); }
     } reset{inst};
-    for (int iter = 0;; ++iter) {
-      inst.UpdatePre(t, y.data(), yp.data());
-      int modes = inst.UpdateModes(t, y.data(), yp.data(), iter == 0 && roots ? roots->data() : nullptr);
-      // Relations settle before any when-clause looks at them.
-      for (int k = 0; k < options.max_event_iterations; ++k) {
-        const int more = inst.UpdateModes(t, y.data(), yp.data(), nullptr);
-        if (more == 0) break;
-        modes += more;
-      }
-      bool reinit = false;
-      const int fired = inst.FireWhenClauses(t, y.data(), yp.data(), iter == 0 ? due : std::vector<char>{}, &reinit);
-      if (modes == 0 && fired == 0) break;
-      changed = true;
-      if (iter >= options.max_event_iterations) {
-        std::string which;
-        if (roots)
-          for (size_t r = 0; r < roots->size(); ++r)
-            if ((*roots)[r]) which += (which.empty() ? "'" : ", '") + model->relations()[r].text + "'";
-        event_error = "event iteration did not settle after " + std::to_string(iter) + " iterations" +
-                      (which.empty() ? "" : " (chattering crossing " + which + ")");
-        return false;
-      }
-      if (!ida) continue;
+    const int n_discrete = static_cast<int>(model->discrete().size());
+    std::vector<double> before(n_discrete);
+    for (int d = 0; d < n_discrete; ++d) before[d] = inst.DiscreteValue(d);
+    auto settle_error = [&](const std::string& what, int iterations) {
+      std::string which;
+      if (roots)
+        for (size_t r = 0; r < roots->size(); ++r)
+          if ((*roots)[r]) which += (which.empty() ? "'" : ", '") + model->relations()[r].text + "'";
+      event_error = what + " did not settle after " + std::to_string(iterations) + " iterations" +
+                    (which.empty() ? "" : " (chattering crossing " + which + ")");
+      return false;
+    };
+    // A consistent restart at t for the modes as they are.
+    auto restart = [&]() {
+      if (!ida) return true;
       ida->Reinit(t, y, yp);
       const double tnext = std::min(options.stop, t + 1e-6 * std::max(1.0, std::fabs(t)) + 1e-10);
       const sim::CalcIcResult ic = ida->CalcIC(tnext > t ? tnext : t + 1e-10, y.data(), yp.data());
-      if (!ic.ok) {
-        event_error = "re-initialization after an event failed (" + ic.flag_name + ": " + ic.message + ")";
-        return false;
+      if (!ic.ok) event_error = "re-initialization after an event failed (" + ic.flag_name + ": " + ic.message + ")";
+      return ic.ok;
+    };
+    // The fixed-point iteration below can cycle between modes that each give continuous values
+    // selecting another (a clutch at lock-up: sliding forward gives sa below -tau0_max, hence
+    // backward, which gives sa above tau0_max, hence forward), while a third is consistent
+    // (locked). Then every combination of the relations that changed in the cycle is tried with a
+    // consistent restart, fewest true first, and the first whose solution keeps all relations and
+    // discrete equations as they are is taken.
+    auto search_modes = [&](const std::vector<compile::Instance::EventState>& cycle) {
+      std::vector<int> flipping;
+      for (size_t i = 0; i < cycle.front().modes.size(); ++i)
+        for (const auto& c : cycle)
+          if (c.modes[i] != cycle.front().modes[i]) {
+            flipping.push_back(static_cast<int>(i));
+            break;
+          }
+      if (flipping.empty() || flipping.size() > 8) return false;
+      const compile::Instance::EventState base = inst.SaveEventState();
+      const std::vector<double> y0 = y, yp0 = yp;
+      std::vector<unsigned> combos(1u << flipping.size());
+      std::iota(combos.begin(), combos.end(), 0u);
+      std::stable_sort(combos.begin(), combos.end(),
+                       [](unsigned a, unsigned b) { return std::popcount(a) < std::popcount(b); });
+      for (unsigned combo : combos) {
+        inst.RestoreEventState(base);
+        for (size_t b = 0; b < flipping.size(); ++b) inst.SetRelationMode(flipping[b], (combo >> b) & 1u);
+        y = y0;
+        yp = yp0;
+        bool settled = false;
+        for (int k = 0; k <= options.max_event_iterations && !settled; ++k)
+          settled = inst.UpdateDiscrete(t, y.data(), yp.data()) == 0;
+        if (!settled || !restart()) continue;
+        if (inst.UpdateModes(t, y.data(), yp.data(), nullptr) == 0 && inst.UpdateDiscrete(t, y.data(), yp.data()) == 0)
+          return true;
       }
+      inst.RestoreEventState(base);
+      y = y0;
+      yp = yp0;
+      return false;
+    };
+    // Modelica's event iteration. The inner loop solves the instant's mixed system with pre() held:
+    // relations and discrete equations at the current continuous values, then the continuous
+    // unknowns again for the new modes (a consistent restart), until neither changes; so a mode
+    // machine never acts on a path variable computed for other modes (a clutch at its lock-up
+    // instant reads sa as the locking torque, not as the sliding acceleration it was). The outer
+    // loop then moves pre() to the solution and solves again, until the solution equals pre().
+    bool first = true;
+    for (int outer = 0;; ++outer) {
+      inst.UpdatePre(t, y.data(), yp.data());
+      int step_changes = 0;
+      std::vector<compile::Instance::EventState> seen;
+      for (int inner = 0;; ++inner) {
+        int changes = 0;
+        for (int k = 0;; ++k) {
+          int c = inst.UpdateModes(t, y.data(), yp.data(), first && roots ? roots->data() : nullptr);
+          // Relations settle before any when-clause looks at them.
+          for (int r = 0; r < options.max_event_iterations; ++r) {
+            const int more = inst.UpdateModes(t, y.data(), yp.data(), nullptr);
+            if (more == 0) break;
+            c += more;
+          }
+          bool reinit = false;
+          c += inst.FireWhenClauses(t, y.data(), yp.data(), first ? due : std::vector<char>{}, &reinit);
+          first = false;
+          if (c == 0) break;
+          changes += c;
+          if (k >= options.max_event_iterations) return settle_error("the discrete equations", k);
+        }
+        if (changes == 0) break;
+        step_changes += changes;
+        const compile::Instance::EventState now = inst.SaveEventState();
+        const auto again = std::find(seen.begin(), seen.end(), now);
+        if (again != seen.end()) {
+          if (!search_modes({again, seen.end()})) return settle_error("the mixed system at the event", inner);
+          break;
+        }
+        seen.push_back(now);
+        if (inner >= options.max_event_iterations) return settle_error("the mixed system at the event", inner);
+        if (!restart()) return false;
+      }
+      if (step_changes == 0) break;
+      changed = true;
+      if (outer >= options.max_event_iterations) return settle_error("event iteration", outer);
     }
     if (changed) {
       // The integrator restarts here: relations exactly at their crossing get a shifted root
@@ -275,6 +348,9 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
       algebraic.Restart(t);
       ++res.events;
       res.event_times.push_back(t);
+      std::vector<DiscreteChange>& log = res.event_changes.emplace_back();
+      for (int d = 0; d < n_discrete; ++d)
+        if (inst.DiscreteValue(d) != before[d]) log.push_back({d, before[d], inst.DiscreteValue(d)});
     }
     return true;
   };

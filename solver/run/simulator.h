@@ -63,6 +63,13 @@ class MemorySink final : public ResultSink {
   std::string message_;
 };
 
+/// A discrete variable that an event changed: its index in model().discrete(), its values before
+/// the event (left limit) and after it.
+struct DiscreteChange {
+  int index = -1;
+  double before = 0.0, after = 0.0;
+};
+
 struct RunResult {
   bool ok = false;
   std::string message;  // on failure: what happened, where, and the worst equations
@@ -70,6 +77,8 @@ struct RunResult {
   sim::IntegratorStats stats;
   long events = 0;
   std::vector<double> event_times;  // times of the events that changed something
+  /// Per entry of event_times, the discrete variables whose value the event changed.
+  std::vector<std::vector<DiscreteChange>> event_changes;
   std::vector<std::string> init_warnings;
   double init_seconds = 0.0;
   double integrate_seconds = 0.0;

@@ -1,13 +1,28 @@
 // tests/integration/friction_test.cc: the MSL stick/slip clutch between two inertias: it locks at
-// the analytic instant, and breaks away when the transmitted torque exceeds the static friction.
+// the analytic instant, and breaks away when the transmitted torque exceeds the static friction;
+// under a sinusoidal torque it locks and breaks away again and again, each time once.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
 
 #include "tests/integration/pipeline_util.h"
 
 namespace netdae::testing {
 namespace {
+
+// Run options with rtol 1e-8.
+run::RunOptions Tight(double stop, double interval, double atol) {
+  run::RunOptions o;
+  o.stop = stop;
+  o.interval = interval;
+  o.rtol = 1e-8;
+  o.atol = atol;
+  return o;
+}
 
 // J1 (spinning at 10 rad/s) drives J2 (at rest) through a clutch pressed with fn = 100 N, mu = 0.5,
 // cgeo = 1 m: the sliding torque is 50 N*m, so w1 = 10 - 50 t and w2 = 50 t meet at t = 0.1 s
@@ -42,13 +57,8 @@ struct ClutchModel {
 
 TEST(Friction, ClutchLocksAtTheAnalyticTimeAndBreaksAwayAtTheStaticTorque) {
   ClutchModel m;
-  run::RunOptions o;
-  o.stop = 2.0;
-  o.interval = 0.01;
-  o.rtol = 1e-8;
-  o.atol = 1e-10;
   run::MemorySink sink;
-  const run::RunResult r = m.p.Run(o, sink);
+  const run::RunResult r = m.p.Run(Tight(2.0, 0.01, 1e-10), sink);
   ASSERT_TRUE(r.ok) << r.message;
   const auto& t = sink.times();
   const auto w1 = sink.Column("J1.w"), w2 = sink.Column("J2.w"), mode = sink.Column("clutch.mode");
@@ -86,6 +96,157 @@ TEST(Friction, ClutchLocksAtTheAnalyticTimeAndBreaksAwayAtTheStaticTorque) {
   }
   EXPECT_GT(w2.back(), w1.back() + 0.1);
   EXPECT_EQ(mode.back(), 1.0);
+}
+
+// A sinusoidal torque T = A sin(2 pi f t) drives J1; a clutch (mu = 0.3, fn = 100 N, cgeo = 1 m:
+// sliding torque 30 N*m, peak 1.2: static torque 36 N*m) joins it to J2, which nothing else loads.
+// Locked, both move as one body and the clutch carries tau = -J2/(J1 + J2) T (= sa); it breaks
+// away when |tau| exceeds 36 N*m, backward (w_rel = w2 - w1 < 0) when T > 0. Sliding backward,
+// J2 der(w2) = tau0 and J1 der(w1) = T - tau0; forward the signs of tau0 swap. It locks again when
+// w_rel returns to 0. The instants come from these closed forms and bisection below.
+struct SineClutch {
+  static constexpr double kJ1 = 1.0, kJ2 = 0.5, kA = 150.0, kF = 1.0, kTau0 = 30.0, kTauMax = 36.0;
+  Pipeline p;
+  // w2: J2's start speed (J1 starts at rest), so a positive one starts sliding forward.
+  explicit SineClutch(double w2 = 0.0) {
+    p.Add("sine", "signal.Sine");
+    p.Add("torque", "rotational.Torque");
+    p.Add("power", "rotational.PowerSensor");
+    p.Add("work", "signal.Integrator");
+    p.Add("J1", "rotational.Inertia");
+    p.Add("clutch", "rotational.Clutch", {{"mu_pos", model::Table{{0.0, 0.3}}}});
+    p.Add("press", "signal.Constant");
+    p.Add("J2", "rotational.Inertia");
+    p.Connect({"sine.y", "torque.tau"});
+    p.Connect({"torque.flange", "power.flange_a"});
+    p.Connect({"power.flange_b", "J1.flange_a"});
+    p.Connect({"power.power", "work.u"});
+    p.Connect({"J1.flange_b", "clutch.flange_a"});
+    p.Connect({"press.y", "clutch.f_normalized"});
+    p.Connect({"clutch.flange_b", "J2.flange_a"});
+    p.Set("sine.amplitude", kA);
+    p.Set("sine.f", kF);
+    p.Set("J1.J", kJ1);
+    p.Set("J2.J", kJ2);
+    p.Set("clutch.fn_max", 100.0);
+    p.Set("clutch.peak", kTauMax / kTau0);
+    for (const char* v : {"J1.w", "J1.phi", "J2.phi"}) p.Start(v, 0.0);
+    p.Start("J2.w", w2);
+    p.Build({"J1.w", "J2.w", "clutch.phi_rel", "work.y"});
+  }
+  // Index of discrete variable `name` in compiled->discrete().
+  int Discrete(const std::string& name) const {
+    const auto& d = p.compiled->discrete();
+    for (size_t k = 0; k < d.size(); ++k)
+      if (p.flat.variables[d[k].variable].name == name) return static_cast<int>(k);
+    return -1;
+  }
+};
+
+struct StickSlipEvent {
+  double t;
+  int mode;  // mode after it: -1 sliding backward, 0 stuck, 1 sliding forward
+};
+
+// Lock-ups and break-aways of SineClutch(w2) until `stop`, from the closed forms.
+std::vector<StickSlipEvent> AnalyticStickSlip(double stop, double w2) {
+  using C = SineClutch;
+  const double w = 2 * std::numbers::pi * C::kF;
+  auto torque = [&](double t) { return C::kA * std::sin(w * t); };
+  auto bisect = [](const std::function<double(double)>& g, double a, double b) {
+    for (int k = 0; k < 200; ++k) {
+      const double m = 0.5 * (a + b);
+      if ((g(a) > 0) == (g(m) > 0)) a = m;
+      else b = m;
+    }
+    return 0.5 * (a + b);
+  };
+  std::vector<StickSlipEvent> out;
+  double t = 0.0;
+  const double dt = 1e-3;
+  double w_rel0 = w2;
+  for (int sliding = w2 > 0 ? 1 : (w2 < 0 ? -1 : 0);;) {
+    std::function<double(double)> g;
+    if (sliding == 0) {
+      g = [&](double s) { return C::kTauMax - std::fabs(C::kJ2 / (C::kJ1 + C::kJ2) * torque(s)); };
+    } else {
+      // sliding * w_rel(s), from w_rel(t) = w_rel0: J2 w2' = -sliding tau0, J1 w1' = T + sliding tau0.
+      const double tb = t, sg = sliding, w0 = w_rel0;
+      g = [=](double s) {
+        const double int_t = C::kA / w * (std::cos(w * tb) - std::cos(w * s));
+        return sg * (w0 - sg * C::kTau0 / C::kJ2 * (s - tb) - (int_t + sg * C::kTau0 * (s - tb)) / C::kJ1);
+      };
+      w_rel0 = 0.0;
+    }
+    double s = t + 1e-6;
+    while (s < stop && g(s) > 0) s += dt;
+    if (s >= stop) return out;
+    t = bisect(g, s - dt, s);
+    sliding = sliding != 0 ? 0 : (torque(t) > 0 ? -1 : 1);
+    out.push_back({t, sliding});
+  }
+}
+
+// Runs SineClutch(w2) to `stop` and checks every change of mode and of locked against the analytic
+// instants (one each, nothing else), and the energy balance.
+void CheckStickSlip(double w2_start, double stop, size_t expected_changes) {
+  SineClutch m(w2_start);
+  const std::vector<StickSlipEvent> expected = AnalyticStickSlip(stop, w2_start);
+  ASSERT_EQ(expected.size(), expected_changes);
+  run::MemorySink sink;
+  const run::RunResult r = m.p.Run(Tight(stop, 0.005, 1e-8), sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_EQ(r.event_changes.size(), r.event_times.size());
+  // Every change of mode and of locked, with its time: one per analytic instant, nothing else.
+  const int mode = m.Discrete("clutch.mode"), locked = m.Discrete("clutch.locked");
+  ASSERT_GE(mode, 0);
+  ASSERT_GE(locked, 0);
+  std::vector<StickSlipEvent> mode_changes, lock_changes;
+  for (size_t e = 0; e < r.event_times.size(); ++e)
+    for (const run::DiscreteChange& c : r.event_changes[e]) {
+      if (c.index == mode) mode_changes.push_back({r.event_times[e], static_cast<int>(c.after)});
+      if (c.index == locked) lock_changes.push_back({r.event_times[e], c.after != 0 ? 0 : 9});
+    }
+  std::string log;
+  for (size_t e = 0; e < r.event_times.size(); ++e) {
+    log += "\n  t = " + std::to_string(r.event_times[e]) + ":";
+    for (const run::DiscreteChange& c : r.event_changes[e])
+      log += " " + m.p.flat.variables[m.p.compiled->discrete()[c.index].variable].name + " " +
+             std::to_string(c.before) + " -> " + std::to_string(c.after);
+  }
+  ASSERT_EQ(mode_changes.size(), expected.size()) << log;
+  ASSERT_EQ(lock_changes.size(), expected.size()) << log;
+  for (size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_NEAR(mode_changes[k].t, expected[k].t, 1e-4) << k;
+    EXPECT_EQ(mode_changes[k].mode, expected[k].mode) << k;
+    EXPECT_NEAR(lock_changes[k].t, expected[k].t, 1e-4) << k;
+    EXPECT_EQ(lock_changes[k].mode == 0, expected[k].mode == 0) << k;
+  }
+  // Energy: the input work is the kinetic energy plus the friction's dissipation, which is
+  // tau0 times the total variation of phi_rel (it moves only while sliding, monotonically).
+  const auto w1 = sink.Column("J1.w"), w2 = sink.Column("J2.w"), phi = sink.Column("clutch.phi_rel"),
+             work = sink.Column("work.y");
+  double variation = 0.0;
+  for (size_t i = 1; i < phi.size(); ++i) variation += std::fabs(phi[i] - phi[i - 1]);
+  const double kinetic = 0.5 * SineClutch::kJ1 * w1.back() * w1.back() +
+                         0.5 * SineClutch::kJ2 * (w2.back() * w2.back() - w2_start * w2_start);
+  const double dissipated = SineClutch::kTau0 * variation;
+  EXPECT_GT(dissipated, 100.0);
+  EXPECT_NEAR(work.back(), kinetic + dissipated, 1e-6 * work.back());
+}
+
+TEST(Friction, ClutchUnderASineTorqueLocksAndBreaksAwayOncePerAnalyticInstant) {
+  // Starting locked: 0.128 s backward, 0.559 lock, 0.628 forward, 1.059 lock, 1.128 backward,
+  // 1.559 lock, 1.628 forward. At each lock-up the sliding solution's sa, read as a torque, is
+  // beyond the static torque: only a consistent restart with the new modes sees it lock.
+  CheckStickSlip(0.0, 2.0, 7);
+}
+
+TEST(Friction, ClutchStartingToSlipLocksWhereSlidingEitherWayContradictsItself) {
+  // J2 ahead at 1 rad/s: sliding forward, it locks at 0.0105 s. There, sliding forward gives sa
+  // below -tau0_max (so backward) and sliding backward sa above tau0_max (so forward): the
+  // fixed-point iteration cycles, and only the locked modes are consistent.
+  CheckStickSlip(1.0, 1.2, 6);
 }
 
 }  // namespace
