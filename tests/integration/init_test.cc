@@ -98,6 +98,10 @@ struct NetlistModel {
     return 0;
   }
   run::RunOptions Options() const { return cli::RunOptionsOf(s.loaded.experiment); }
+  run::InitReport Init() const { return run::Initialize(s.compiled, s.loaded.parameter_values, Options()); }
+  run::RunResult Run(run::MemorySink& sink) const {
+    return run::Simulate(s.compiled, s.loaded.parameter_values, Options(), sink);
+  }
 };
 
 // Engine -> crank -> engaged clutch -> gear (2) -> shaft -> load, crank.w = 800 and load.w = 400
@@ -194,6 +198,34 @@ TEST(Init, ReleasedClutchBetweenDifferentSpeedsStartsFree) {
     EXPECT_NEAR(w2[i], 0.0, 1e-9) << sink.times()[i];
     EXPECT_EQ(tau[i], 0.0) << sink.times()[i];
     EXPECT_EQ(mode[i], 2.0) << sink.times()[i];  // free
+  }
+}
+
+// The ASV Powerplant declutched (models/asv, `--set pp.engage=0`): free, the clutch's equations
+// leave its driven side's acceleration to that side; with the gear input massless (a massless
+// flange between the clutch and the coupling spring-damper) nothing gave it, and the Newton matrix
+// was singular in every pass (KIN_LSETUP_FAIL). The Powerplant has the driven plate's inertia now.
+// The governor sees w_fw = w_ref, so the engine gives T_0/i_ef = 10 N*m to J_e = 0.02 kg*m^2 alone.
+TEST(Init, DeclutchedAsvPowerplantInitializesAndRunsTheCrankUpAlone) {
+  NetlistModel m("released_powerplant.json");
+  const run::InitReport rep = m.Init();
+  ASSERT_TRUE(rep.ok) << rep.Format();
+  ASSERT_FALSE(rep.passes.empty());
+  EXPECT_TRUE(rep.passes[0].converged) << rep.Format();
+  EXPECT_NEAR(rep.yp[m.Row("pp.crank.w")], 500.0, 1e-9);
+  EXPECT_NEAR(rep.yp[m.Row("fw.w")], 0.0, 1e-9);
+  run::MemorySink sink;
+  const run::RunResult r = m.Run(sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  const auto crank = sink.Column("pp.crank.w"), fw = sink.Column("fw.w"), tau = sink.Column("pp.clutch.tau");
+  const auto mode = sink.Column("pp.clutch.mode");
+  ASSERT_EQ(sink.times().size(), 9u);
+  for (size_t i = 0; i < crank.size(); ++i) {
+    const double t = sink.times()[i];
+    EXPECT_NEAR(crank[i], 800.0 + 500.0 * t, 1e-6) << t;
+    EXPECT_NEAR(fw[i], 400.0, 1e-9) << t;
+    EXPECT_EQ(tau[i], 0.0) << t;
+    EXPECT_EQ(mode[i], 2.0) << t;  // free
   }
 }
 
