@@ -53,6 +53,7 @@ struct Integrator::Impl {
   int num_roots = 0;
   bool has_id = false;
   bool check_finite = true;
+  bool estimate_rates = false;
   double t_last = 0.0;  // time of the last returned state
   double t_init = 0.0;  // time of the last IDAInit / IDAReInit
   bool stepped_since_init = false;
@@ -87,6 +88,13 @@ struct Integrator::Impl {
   void ClearDiagnostics();
   std::string Diagnostics() const;
   void ReinitInternal(double t, const double* y, const double* yp);
+  void EstimateAlgebraicRates(double t);
+
+  // EstimateAlgebraicRates' matrix and solver, made on first use.
+  MatrixPtr rate_matrix;
+  LinearSolverPtr rate_klu;
+  NVectorPtr rate_x, rate_b;
+  std::vector<double> id_values;
 
   // C callbacks: each catches everything and answers with a SUNDIALS return code.
   static int ResidualFn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* data) noexcept;
@@ -279,6 +287,12 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
   s.error_share.assign(n, 0.0);
   std::copy(y0.begin(), y0.end(), NV_DATA_S(s.yy.get()));
   std::copy(yp0.begin(), yp0.end(), NV_DATA_S(s.yp.get()));
+  s.id_values.assign(id.begin(), id.end());
+  s.estimate_rates = s.has_id && options.estimate_algebraic_rates;
+  if (s.estimate_rates) {
+    s.EstimateAlgebraicRates(t0);
+    s.init_yp.assign(NV_DATA_S(s.yp.get()), NV_DATA_S(s.yp.get()) + n);
+  }
 
   s.mem = MakeIdaMemory(ctx);
   void* mem = s.Mem();
@@ -354,6 +368,53 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
   if (std::isfinite(options.stop_time)) SetStopTime(options.stop_time);
 }
 
+// IDA's predictor extrapolates every unknown with its y', but IDACalcIC computes y' of the states
+// only; the algebraic unknowns keep theirs (zero at the start, the left limit's after an event).
+// One that moves at the (re)start then fails the first error tests until h is below its tolerance
+// over its rate (atol 1e-10 on a clutch torque rising at 50 N*m/s: 2e-12 s, beyond IDA's ten
+// failures from its first step). Their rates follow from differentiating F = 0 along the
+// solution: [dF/dz | dF/dy'_d] (z', y''_d) = -(dF/dy_d y'_d + dF/dt), z the algebraic unknowns and
+// y_d the states, whose y' is known. The right-hand side is a difference quotient of F along
+// (1, y'_d, 0); the matrix comes from the iteration matrix at cj = 0 and cj = 1. Where that fails
+// (a singular matrix, a non-finite value) the rates stay as they were.
+void Integrator::Impl::EstimateAlgebraicRates(double t) {
+  if (!has_id || n == 0) return;
+  if (std::find(id_values.begin(), id_values.end(), 0.0) == id_values.end()) return;
+  const SparsityPattern& pattern = system->Pattern();
+  SUNContext ctx = yy->sunctx;
+  if (!rate_matrix) {
+    rate_matrix = MakeSparseMatrix(n, pattern.nnz(), ctx);
+    rate_x = MakeSerialVector(n, ctx);
+    rate_b = MakeSerialVector(n, ctx);
+    rate_klu = MakeKluSolver(rate_x.get(), rate_matrix.get(), ctx);
+    if (SUNLinSolInitialize(rate_klu.get()) != SUNLS_SUCCESS) return;
+  }
+  const double* y = NV_DATA_S(yy.get());
+  double* ypv = NV_DATA_S(yp.get());
+  std::vector<double> a(pattern.nnz()), b(pattern.nnz());
+  if (system->Jacobian(t, 0.0, y, ypv, a.data()) != kOk || system->Jacobian(t, 1.0, y, ypv, b.data()) != kOk) return;
+  WritePattern(pattern, rate_matrix.get());
+  double* m = SUNSparseMatrix_Data(rate_matrix.get());
+  for (int j = 0; j < n; ++j)
+    for (int64_t k = pattern.colptr[j]; k < pattern.colptr[j + 1]; ++k)
+      m[k] = id_values[j] == 0.0 ? a[k] : b[k] - a[k];
+  std::vector<double> r0(n), r1(n), y1(y, y + n);
+  const double eps = 1e-7 * std::max(1.0, std::fabs(t));
+  for (int j = 0; j < n; ++j)
+    if (id_values[j] != 0.0) y1[j] += eps * ypv[j];
+  if (system->Residual(t, y, ypv, r0.data()) != kOk || system->Residual(t + eps, y1.data(), ypv, r1.data()) != kOk)
+    return;
+  double* rhs = NV_DATA_S(rate_b.get());
+  for (int i = 0; i < n; ++i) rhs[i] = -(r1[i] - r0[i]) / eps;
+  if (SUNLinSolSetup(rate_klu.get(), rate_matrix.get()) != SUNLS_SUCCESS) return;
+  if (SUNLinSolSolve(rate_klu.get(), rate_matrix.get(), rate_x.get(), rate_b.get(), 0.0) != SUNLS_SUCCESS) return;
+  const double* x = NV_DATA_S(rate_x.get());
+  for (int j = 0; j < n; ++j)
+    if (!std::isfinite(x[j])) return;
+  for (int j = 0; j < n; ++j)
+    if (id_values[j] == 0.0) ypv[j] = x[j];
+}
+
 Integrator::~Integrator() = default;
 Integrator::Integrator(Integrator&&) noexcept = default;
 Integrator& Integrator::operator=(Integrator&&) noexcept = default;
@@ -396,6 +457,13 @@ CalcIcResult Integrator::CalcIC(double tout1, double* y, double* yp) {
     return result;
   }
   s.Check(IDAGetConsistentIC(s.Mem(), s.yy.get(), s.yp.get()), "IDAGetConsistentIC");
+  if (s.estimate_rates) {
+    s.EstimateAlgebraicRates(s.t_init);
+    const std::vector<double> ycopy(NV_DATA_S(s.yy.get()), NV_DATA_S(s.yy.get()) + s.n);
+    const std::vector<double> ypcopy(NV_DATA_S(s.yp.get()), NV_DATA_S(s.yp.get()) + s.n);
+    s.ReinitInternal(s.t_init, ycopy.data(), ypcopy.data());
+    --s.reinits;  // internal, not the caller's re-initialization
+  }
   const double* ycons = NV_DATA_S(s.yy.get());
   const double* ypcons = NV_DATA_S(s.yp.get());
   if (y != nullptr) std::copy(ycons, ycons + s.n, y);

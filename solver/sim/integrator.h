@@ -34,6 +34,10 @@ struct IntegratorOptions {
   /// the id vector. Usually right for index-reduced models, whose algebraic variables can be poorly
   /// scaled; it also hides their errors, so it is off by default.
   bool suppress_algebraic_error = false;
+  /// Give the algebraic variables (id 0) their rates y' at the start and after each CalcIC, from
+  /// differentiating F = 0 (IDA's predictor uses them; left at zero or stale, an algebraic variable
+  /// that moves fails the first error tests). Needs the id vector.
+  bool estimate_algebraic_rates = true;
   /// Per variable: 0 free, 1 keep >= 0, 2 keep > 0, -1 keep <= 0, -2 keep < 0 (IDASetConstraints:
   /// a step whose corrector violates one is retried smaller). Empty: none.
   std::vector<double> constraints;

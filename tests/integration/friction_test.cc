@@ -194,7 +194,7 @@ void CheckStickSlip(double w2_start, double stop, size_t expected_changes) {
   const std::vector<StickSlipEvent> expected = AnalyticStickSlip(stop, w2_start);
   ASSERT_EQ(expected.size(), expected_changes);
   run::MemorySink sink;
-  const run::RunResult r = m.p.Run(Tight(stop, 0.005, 1e-8), sink);
+  const run::RunResult r = m.p.Run(Tight(stop, 0.005, 1e-10), sink);
   ASSERT_TRUE(r.ok) << r.message;
   ASSERT_EQ(r.event_changes.size(), r.event_times.size());
   // Every change of mode and of locked, with its time: one per analytic instant, nothing else.
