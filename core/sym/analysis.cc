@@ -382,15 +382,19 @@ Expr Substitute(const Expr& e, const std::unordered_map<const Node*, Expr>& map)
 }
 
 Substituter::Substituter(const std::unordered_map<const Node*, Expr>& map) : map_(map) {
-  uint32_t max_id = 0;
-  for (const auto& [n, e] : map_) max_id = std::max(max_id, n->id);
-  if (!map_.empty()) is_key_.assign(static_cast<size_t>(max_id) + 1, 0);
-  for (const auto& [n, e] : map_) is_key_[n->id] = 1;
+  if (map_.empty()) return;
+  // One pass over the (node-based, cache-unfriendly) map; the keys' context sizes the flags.
+  is_key_.assign(map_.begin()->first->ctx->NumNodes(), 0);
+  for (const auto& [n, e] : map_) {
+    if (n->id >= is_key_.size()) is_key_.resize(n->id + 1, 0);
+    is_key_[n->id] = 1;
+  }
 }
 
 void Substituter::Remember(const Node* n, const Expr& e) {
   if (n->id >= done_.size()) {
-    const size_t size = std::max<size_t>(n->id + 1, 2 * done_.size());
+    // Sized to the context at once: growing by doubling copied the memo of 10^6 nodes repeatedly.
+    const size_t size = std::max<size_t>({n->id + 1, 2 * done_.size(), n->ctx->NumNodes()});
     done_.resize(size, 0);
     memo_.resize(size);
   }

@@ -177,7 +177,7 @@ const Node* Context::Intern(Op op, int32_t index, double value, const Node* a0, 
   n.args[2] = a2;
   n.ctx = this;
   table_[at] = {tag, id + 1};
-  if (2 * ++table_used_ > table_.size()) Grow();
+  if (4 * ++table_used_ > 3 * table_.size()) Grow();
   return &n;
 }
 

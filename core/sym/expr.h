@@ -212,10 +212,10 @@ class Context {
     size_t operator()(const Key& k) const;
   };
   // The intern table: open addressing with linear probing, a power of two in size and at most
-  // half full. A slot holds a node's id (plus one; 0 is empty) and the high half of its hash, so
-  // a probe compares 8-byte slots and reads a node only when the tags agree; a node's fields are
-  // its key, so no key is stored twice. Flattening and sorting a 10^5-node chain do tens of
-  // millions of lookups in a table of millions of slots.
+  // three quarters full. A slot holds a node's id (plus one; 0 is empty) and the high half of its
+  // hash, so a probe compares 8-byte slots (eight to a cache line) and reads a node only when the
+  // tags agree; a node's fields are its key, so no key is stored twice. Flattening and sorting a
+  // 10^5-node chain do tens of millions of lookups in a table of millions of slots.
   struct Slot {
     uint32_t tag = 0;
     uint32_t id_plus_one = 0;

@@ -112,7 +112,8 @@ bool DecomposeEquation(const sym::Equation& eq, AffineForm& out, ParameterOnlyCa
     out.constant = eq.Residual();
     return true;
   }
-  return Decompose(eq.Lhs(), Expr(1.0), out, 1, parameter_only) && Decompose(eq.Rhs(), Expr(-1.0), out, 1, parameter_only);
+  return Decompose(eq.Lhs(), Expr(1.0), out, 1, parameter_only) &&
+         Decompose(eq.Rhs(), Expr(-1.0), out, 1, parameter_only);
 }
 
 class AliasSets {
