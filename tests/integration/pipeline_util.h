@@ -2,6 +2,9 @@
 // (flatten, sort, compile, simulate), for end-to-end tests of the engine.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,5 +54,34 @@ struct Pipeline {
     return run::Simulate(compiled, flatten::EvaluateParameters(flat), options, sink);
   }
 };
+
+/// Run options with tight tolerances (the tests compare with analytic answers).
+inline run::RunOptions Options(double stop, double interval, double rtol = 1e-9, double atol = 1e-11) {
+  run::RunOptions o;
+  o.stop = stop;
+  o.interval = interval;
+  o.rtol = rtol;
+  o.atol = atol;
+  return o;
+}
+
+/// Value of a column at the output time nearest to t (which must be an output time).
+inline double At(const run::MemorySink& sink, const std::string& name, double t) {
+  const std::vector<double> col = sink.Column(name);
+  const auto& times = sink.times();
+  size_t best = 0;
+  for (size_t i = 0; i < times.size(); ++i)
+    if (std::fabs(times[i] - t) < std::fabs(times[best] - t)) best = i;
+  EXPECT_NEAR(times[best], t, 1e-9) << name;
+  return col[best];
+}
+
+/// The event time nearest to t, or NaN if there is none within 0.05 s.
+inline double EventNear(const run::RunResult& r, double t) {
+  double best = NAN;
+  for (const double te : r.event_times)
+    if (std::fabs(te - t) < 0.05 && !(std::fabs(te - t) >= std::fabs(best - t))) best = te;
+  return best;
+}
 
 }  // namespace netdae::testing

@@ -19,22 +19,13 @@
 
 namespace netdae::hydtest {
 
+using testing::Options;
 using testing::Pipeline;
 
 /// The whole component library, built once per test binary.
 inline const model::Registry& Library() {
   static const model::Registry lib = components::MakeLibrary();
   return lib;
-}
-
-/// Run options with tight tolerances (the tests compare with analytic answers).
-inline run::RunOptions Options(double stop, double interval, double rtol = 1e-9, double atol = 1e-11) {
-  run::RunOptions o;
-  o.stop = stop;
-  o.interval = interval;
-  o.rtol = rtol;
-  o.atol = atol;
-  return o;
 }
 
 /// Builds and runs `p`, recording `outputs`; fails the test (and returns an empty sink) on error.

@@ -12,6 +12,9 @@
 namespace netdae::mechtest {
 namespace {
 
+using netdae::testing::At;
+using netdae::testing::EventNear;
+using netdae::testing::Options;
 using netdae::testing::Pipeline;
 
 // ---------------------------------------------------------------------------------------------
@@ -140,35 +143,6 @@ TEST(MechanicsFriction, ElastoBacklashNeverGeneratesEnergy) {
 
 // ---------------------------------------------------------------------------------------------
 // Simulations
-
-// Value of a column at the output time nearest to t.
-double At(const run::MemorySink& sink, const std::string& name, double t) {
-  const std::vector<double> col = sink.Column(name);
-  const auto& times = sink.times();
-  size_t best = 0;
-  for (size_t i = 0; i < times.size(); ++i)
-    if (std::fabs(times[i] - t) < std::fabs(times[best] - t)) best = i;
-  EXPECT_NEAR(times[best], t, 1e-9) << name;
-  return col[best];
-}
-
-// The event time nearest to t, or NaN if there is none within 0.05 s (other events, such as the
-// translational v_small crossings just before a stop, change relations but no mode).
-double EventNear(const run::RunResult& r, double t) {
-  double best = NAN;
-  for (const double te : r.event_times)
-    if (std::fabs(te - t) < 0.05 && !(std::fabs(te - t) >= std::fabs(best - t))) best = te;
-  return best;
-}
-
-run::RunOptions Options(double stop, double interval) {
-  run::RunOptions o;
-  o.stop = stop;
-  o.interval = interval;
-  o.rtol = 1e-9;
-  o.atol = 1e-11;
-  return o;
-}
 
 // J1 (flange_a side, spinning at 1 rad/s) runs into J2 (at rest) through the backlash: phi_rel falls
 // from 0 and the gap closes at phi_diff = -b/2, at t = 0.1 s. With d = 0 the contact is a linear

@@ -11,35 +11,10 @@
 namespace netdae::mechtest {
 namespace {
 
+using netdae::testing::At;
+using netdae::testing::EventNear;
+using netdae::testing::Options;
 using netdae::testing::Pipeline;
-
-// Value of a column at the output time nearest to t.
-double At(const run::MemorySink& sink, const std::string& name, double t) {
-  const std::vector<double> col = sink.Column(name);
-  const auto& times = sink.times();
-  size_t best = 0;
-  for (size_t i = 0; i < times.size(); ++i)
-    if (std::fabs(times[i] - t) < std::fabs(times[best] - t)) best = i;
-  EXPECT_NEAR(times[best], t, 1e-9) << name;
-  return col[best];
-}
-
-// The event time nearest to t, or NaN if there is none within 0.05 s.
-double EventNear(const run::RunResult& r, double t) {
-  double best = NAN;
-  for (const double te : r.event_times)
-    if (std::fabs(te - t) < 0.05 && !(std::fabs(te - t) >= std::fabs(best - t))) best = te;
-  return best;
-}
-
-run::RunOptions Options(double stop, double interval) {
-  run::RunOptions o;
-  o.stop = stop;
-  o.interval = interval;
-  o.rtol = 1e-9;
-  o.atol = 1e-11;
-  return o;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Library checks

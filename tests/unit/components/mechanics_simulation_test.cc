@@ -12,26 +12,6 @@
 namespace netdae::testing {
 namespace {
 
-// Value of a column at the output time nearest to t.
-double At(const run::MemorySink& sink, const std::string& name, double t) {
-  const std::vector<double> col = sink.Column(name);
-  const auto& times = sink.times();
-  size_t best = 0;
-  for (size_t i = 0; i < times.size(); ++i)
-    if (std::fabs(times[i] - t) < std::fabs(times[best] - t)) best = i;
-  EXPECT_NEAR(times[best], t, 1e-9) << name;
-  return col[best];
-}
-
-run::RunOptions Options(double stop, double interval) {
-  run::RunOptions o;
-  o.stop = stop;
-  o.interval = interval;
-  o.rtol = 1e-9;
-  o.atol = 1e-11;
-  return o;
-}
-
 TEST(MechanicsSimulation, MslFirstMatchesTheReference) {
   // Modelica.Mechanics.Rotational.Examples.First (reference/First.md).
   Pipeline p;
