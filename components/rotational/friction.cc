@@ -98,7 +98,57 @@ using sym::Expr;
 
 model::Range AtLeastOne() { return model::Range{1.0, HUGE_VAL, false, false}; }
 
-class Clutch final : public FrictionElement {
+// What rotational.Clutch and rotational.OneWayClutch declare alike, in MSL's order: the friction
+// table and parameters, the flanges and the normal-force input, the relative motion, the torque,
+// the path variable and the normal force. The descriptions that differ are arguments.
+class ClutchElement : public FrictionElement {
+ protected:
+  using FrictionElement::FrictionElement;
+
+  struct Parts {
+    FrictionTable mu;
+    Expr peak, cgeo, fn_max, w_small;
+    const model::Port* a;
+    const model::Port* b;
+    const model::Port* fnorm;
+    Expr phi_rel, w_rel, a_rel, tau, sa, fn;
+  };
+
+  Parts DeclareClutch(const std::string& fnorm_doc, const std::string& tau_doc, const std::string& sa_doc) {
+    Parts c;
+    const model::Table mu_rows =
+        GetTable("mu_pos", {{0.0, 0.5}}, "[w, mu] rows: friction coefficient against w_rel >= 0");
+    c.mu = mechanics::MakeFrictionTable(sym(), mu_rows, "mu_pos", context());
+    c.peak = DeclareParameter("peak", 1.0, "1", "peak*mu(0)*cgeo*fn is the static (break-away) torque", AtLeastOne());
+    c.cgeo = DeclareParameter("cgeo", 1.0, "m", "geometry constant: tau = cgeo*mu*fn", model::NonNegative());
+    c.fn_max = DeclareParameter("fn_max", 1.0, "N", "maximum normal force", model::NonNegative());
+    c.w_small = DeclareParameter("w_small", 1e10, "rad/s",
+                                 "relative speed near zero (small only when reinit can make speeds jump)",
+                                 model::Positive());
+    c.a = &DeclarePort("flange_a", Domain::kRotational);
+    c.b = &DeclarePort("flange_b", Domain::kRotational);
+    c.fnorm = &DeclarePort("f_normalized", Domain::kRealInput, fnorm_doc);
+    c.phi_rel = DeclareVariable("phi_rel", "rad", "relative angle (flange_b.phi - flange_a.phi)");
+    c.w_rel = DeclareVariable("w_rel", "rad/s", "relative speed", {.output = true});
+    c.a_rel = DeclareVariable("a_rel", "rad/s^2", "relative acceleration");
+    c.tau = DeclareVariable("tau", "N*m", tau_doc, {.output = true});
+    c.sa = DeclareVariable("sa", "1", sa_doc);
+    c.fn = DeclareVariable("fn", "N", "normal force");
+    return c;
+  }
+
+  // phi_rel = flange_b.phi - flange_a.phi, w_rel = der(phi_rel), a_rel = der(w_rel),
+  // flange_b.tau = tau, flange_a.tau = -tau.
+  void AddRelativeMotion(const Parts& c) {
+    AddEquation(c.phi_rel == c.b->across - c.a->across);
+    AddEquation(c.w_rel == sym::der(c.phi_rel));
+    AddEquation(c.a_rel == sym::der(c.w_rel));
+    AddEquation(c.b->through == c.tau);
+    AddEquation(c.a->through == -c.tau);
+  }
+};
+
+class Clutch final : public ClutchElement {
  public:
   static constexpr std::string_view kType = "rotational.Clutch";
   static constexpr std::string_view kDoc =
@@ -111,33 +161,13 @@ class Clutch final : public FrictionElement {
       "mu(w) from mu_pos, extrapolated through its last two points";
   static constexpr std::string_view kSource =
       "Modelica.Mechanics.Rotational.Components.Clutch and Interfaces.PartialFriction (MSL 4.0)";
-  explicit Clutch(ComponentContext& ctx) : FrictionElement(ctx) {
-    const model::Table mu_rows =
-        GetTable("mu_pos", {{0.0, 0.5}}, "[w, mu] rows: friction coefficient against w_rel >= 0");
-    const FrictionTable mu = mechanics::MakeFrictionTable(sym(), mu_rows, "mu_pos", context());
-    const Expr peak = DeclareParameter("peak", 1.0, "1", "peak*mu(0)*cgeo*fn is the static (break-away) torque",
-                                       AtLeastOne());
-    const Expr cgeo = DeclareParameter("cgeo", 1.0, "m", "geometry constant: tau = cgeo*mu*fn", model::NonNegative());
-    const Expr fn_max = DeclareParameter("fn_max", 1.0, "N", "maximum normal force", model::NonNegative());
-    const Expr w_small = DeclareParameter("w_small", 1e10, "rad/s",
-                                          "relative speed near zero (small only when reinit can make speeds jump)",
-                                          model::Positive());
-    const auto& a = DeclarePort("flange_a", Domain::kRotational);
-    const auto& b = DeclarePort("flange_b", Domain::kRotational);
-    const auto& fnorm =
-        DeclarePort("f_normalized", Domain::kRealInput, "normalized force signal 0..1 (fn = fn_max*f_normalized)");
-    const Expr phi_rel = DeclareVariable("phi_rel", "rad", "relative angle (flange_b.phi - flange_a.phi)");
-    const Expr w_rel = DeclareVariable("w_rel", "rad/s", "relative speed", {.output = true});
-    const Expr a_rel = DeclareVariable("a_rel", "rad/s^2", "relative acceleration");
-    const Expr tau = DeclareVariable("tau", "N*m", "friction torque (flange_b.tau)", {.output = true});
-    const Expr sa = DeclareVariable("sa", "1", "path variable: torque when stuck, acceleration when sliding");
-    const Expr fn = DeclareVariable("fn", "N", "normal force");
-    AddEquation(phi_rel == b.across - a.across);
-    AddEquation(w_rel == sym::der(phi_rel));
-    AddEquation(a_rel == sym::der(w_rel));
-    AddEquation(b.through == tau);
-    AddEquation(a.through == -tau);
-    AddEquation(fn == fn_max * fnorm.across);
+  explicit Clutch(ComponentContext& ctx) : ClutchElement(ctx) {
+    const Parts c = DeclareClutch("normalized force signal 0..1 (fn = fn_max*f_normalized)",
+                                  "friction torque (flange_b.tau)",
+                                  "path variable: torque when stuck, acceleration when sliding");
+    const auto& [mu, peak, cgeo, fn_max, w_small, a, b, fnorm, phi_rel, w_rel, a_rel, tau, sa, fn] = c;
+    AddRelativeMotion(c);
+    AddEquation(fn == fn_max * fnorm->across);
     const Expr tau0 = mu.y0 * cgeo * fn;
     const Modes m = PartialFriction(w_rel, a_rel, sa, tau0, peak * tau0, fn <= 0.0, w_small);
     AddEquation(tau == sym::IfThenElse(m.locked, sa,
@@ -192,8 +222,9 @@ class Brake final : public FrictionElement {
 
 // MSL OneWayClutch does not extend PartialFriction: the freewheel leaves one stuck configuration
 // (w_rel <= 0, the constraint carries any torque that pushes w_rel negative) and one sliding
-// direction, so its mode machine is the smaller one below.
-class OneWayClutch final : public model::Component {
+// direction, so its mode machine is the smaller one below (it shares only the declarations of
+// ClutchElement with rotational.Clutch, not PartialFriction).
+class OneWayClutch final : public ClutchElement {
  public:
   static constexpr std::string_view kType = "rotational.OneWayClutch";
   static constexpr std::string_view kDoc =
@@ -210,27 +241,12 @@ class OneWayClutch final : public model::Component {
       "else mu*cgeo*fn; stuck = locked or w_rel <= 0 (pre(stuck) = true at initialization, so a clutch starting at w_rel = 0 "
       "starts locked); lossPower = if stuck then 0 else tau*w_rel";
   static constexpr std::string_view kSource = "Modelica.Mechanics.Rotational.Components.OneWayClutch (MSL 4.0)";
-  explicit OneWayClutch(ComponentContext& ctx) : Component(ctx) {
-    const model::Table mu_rows =
-        GetTable("mu_pos", {{0.0, 0.5}}, "[w, mu] rows: friction coefficient against w_rel >= 0");
-    const FrictionTable mu = mechanics::MakeFrictionTable(sym(), mu_rows, "mu_pos", context());
-    const Expr peak = DeclareParameter("peak", 1.0, "1", "peak*mu(0)*cgeo*fn is the static (break-away) torque",
-                                       AtLeastOne());
-    const Expr cgeo = DeclareParameter("cgeo", 1.0, "m", "geometry constant: tau = cgeo*mu*fn", model::NonNegative());
-    const Expr fn_max = DeclareParameter("fn_max", 1.0, "N", "maximum normal force", model::NonNegative());
-    const Expr w_small = DeclareParameter("w_small", 1e10, "rad/s",
-                                          "relative speed near zero (small only when reinit can make speeds jump)",
-                                          model::Positive());
-    const auto& a = DeclarePort("flange_a", Domain::kRotational);
-    const auto& b = DeclarePort("flange_b", Domain::kRotational);
-    const auto& fnorm = DeclarePort("f_normalized", Domain::kRealInput,
-                                    "normalized force signal 0..1 (fn = fn_max*f_normalized; clutch engaged if > 0)");
-    const Expr phi_rel = DeclareVariable("phi_rel", "rad", "relative angle (flange_b.phi - flange_a.phi)");
-    const Expr w_rel = DeclareVariable("w_rel", "rad/s", "relative speed", {.output = true});
-    const Expr a_rel = DeclareVariable("a_rel", "rad/s^2", "relative acceleration");
-    const Expr tau = DeclareVariable("tau", "N*m", "torque of the clutch (flange_b.tau)", {.output = true});
-    const Expr sa = DeclareVariable("sa", "1", "path variable: torque when locked, acceleration when overrunning");
-    const Expr fn = DeclareVariable("fn", "N", "normal force");
+  explicit OneWayClutch(ComponentContext& ctx) : ClutchElement(ctx) {
+    const Parts c =
+        DeclareClutch("normalized force signal 0..1 (fn = fn_max*f_normalized; clutch engaged if > 0)",
+                      "torque of the clutch (flange_b.tau)",
+                      "path variable: torque when locked, acceleration when overrunning");
+    const auto& [mu, peak, cgeo, fn_max, w_small, a, b, fnorm, phi_rel, w_rel, a_rel, tau, sa, fn] = c;
     const Expr lossPower = DeclareVariable("lossPower", "W", "power dissipated by the clutch friction");
     auto discrete = [this](const std::string& n, const std::string& d, double start) {
       return DeclareVariable(n, "1", d, {.start = start, .fixed = true, .discrete = true});
@@ -247,13 +263,9 @@ class OneWayClutch final : public model::Component {
     const double eps0 = 1e-4;
     const Expr tau0_max_low = eps0 * mu.y0 * cgeo * fn_max;
     const Expr peak2 = sym::max(peak, 1.0 + eps0);
-    AddEquation(phi_rel == b.across - a.across);
-    AddEquation(w_rel == sym::der(phi_rel));
-    AddEquation(a_rel == sym::der(w_rel));
-    AddEquation(b.through == tau);
-    AddEquation(a.through == -tau);
-    const Expr free_now = fnorm.across <= 0.0;
-    AddEquation(fn == sym::IfThenElse(free_now, 0.0, fn_max * fnorm.across));
+    AddRelativeMotion(c);
+    const Expr free_now = fnorm->across <= 0.0;
+    AddEquation(fn == sym::IfThenElse(free_now, 0.0, fn_max * fnorm->across));
     const Expr tau0 = mu.y0 * cgeo * fn;
     const Expr tau0_max = sym::IfThenElse(free_now, tau0_max_low, peak2 * tau0);
     const Expr sf = sym::Or(
