@@ -14,6 +14,7 @@
 
 #include "core/base/error.h"
 #include "solver/sim/jacobian_check.h"
+#include "tests/unit/sim/robertson_reference.h"
 
 namespace netdae::sim {
 namespace {
@@ -70,9 +71,7 @@ class Robertson final : public DaeSystem {
   SparsityPattern pattern_;
 };
 
-struct RobertsonRow {
-  double t, y1, y2, y3;
-};
+using testdata::RobertsonRow;
 
 // idaRoberts_klu.out as shipped with Debian's SUNDIALS 6.4.1
 // (/usr/share/doc/libsundials-dev/examples/ida/serial/), identical to the v7.5.0 output quoted in
@@ -86,22 +85,8 @@ constexpr RobertsonRow kRobertsonKlu[] = {
     {4.0e+09, 5.2515e-07, 2.1006e-12, 1.0000e+00}, {4.0e+10, 5.1251e-08, 2.0500e-13, 1.0000e+00},
 };
 
-// High-accuracy solution (Radau IIA, the reference page's own computation, anchored to Hairer &
-// Wanner at t = 40 and to the Bari test set at 1e11).
-constexpr RobertsonRow kRobertsonExact[] = {
-    {0.4, 9.851721138610e-01, 3.386395378975e-05, 1.479402218522e-02},
-    {4, 9.055186785843e-01, 2.240475687561e-05, 9.445891665887e-02},
-    {40, 7.158270687194e-01, 9.185534764557e-06, 2.841637457459e-01},
-    {400, 4.505186684710e-01, 3.222901441674e-06, 5.494781086275e-01},
-    {4e3, 1.832022577766e-01, 8.942371252771e-07, 8.167968479863e-01},
-    {4e4, 3.898337708545e-02, 1.621768315908e-07, 9.610164607377e-01},
-    {4e5, 4.938274520980e-03, 1.984994087954e-08, 9.950617056291e-01},
-    {4e6, 5.168096014924e-04, 2.068294491224e-09, 9.994831883302e-01},
-    {4e7, 5.203071844121e-05, 2.081335731893e-10, 9.999479690734e-01},
-    {4e8, 5.207702103573e-06, 2.083091559415e-11, 9.999947922771e-01},
-    {4e9, 5.208276611436e-07, 2.083311716605e-12, 9.999994791703e-01},
-    {4e10, 5.208345176799e-08, 2.083338177925e-13, 9.999999479163e-01},
-};
+// High-accuracy solution (tests/unit/sim/robertson_reference.h).
+constexpr const auto& kRobertsonExact = testdata::kRobertsonRadau;
 
 struct RobertsonRun {
   std::vector<RobertsonRow> outputs;
