@@ -64,6 +64,7 @@ class Compiler {
 
     m_.residual_slot_.assign(m_.n_, -1);
     m_.row_equation_.assign(m_.n_, -1);
+    derivative_row_.assign(m_.n_, 0);
     tape_ = &m_.main_;
     for (const auto& st : s_.statements) {
       switch (st.kind) {
@@ -76,6 +77,7 @@ class Compiler {
           m_.main_.Push({TOp::kSub, r, d, m_.yp_begin_ + st.row, 0});
           m_.residual_slot_[st.row] = r;
           m_.row_equation_[st.row] = st.equation;
+          derivative_row_[st.row] = 1;
           break;
         }
         case structure::Statement::Kind::kResidual:
@@ -94,6 +96,7 @@ class Compiler {
       m_.main_.Push({TOp::kSub, r, m_.y_begin_ + it->second, m_.yp_begin_ + i, 0});
       m_.residual_slot_[i] = r;
       m_.chain_row_.push_back(i);
+      derivative_row_[i] = 1;
     }
     for (int i = 0; i < m_.n_; ++i) NETDAE_CHECK(m_.residual_slot_[i] >= 0);
 
@@ -521,6 +524,14 @@ class Compiler {
     m_.row_columns_.clear();
     for (int r = 0; r < m_.n_; ++r) m_.row_columns_.push_back(deps[m_.residual_slot_[r]]);
     for (const auto& ie : m_.init_equations_) m_.row_columns_.push_back(deps[ie.slot]);
+    // A row F = d - y'_k whose d reads one other unknown y_j and nothing else of y or y' has the
+    // entries 1 * d'(y_j) and exactly -cj: the linear solver can eliminate y_k with it.
+    m_.link_rows_.clear();
+    for (int r = 0; r < m_.n_; ++r) {
+      const std::vector<int>& cols = m_.row_columns_[r];
+      if (derivative_row_[r] && cols.size() == 2 && cols[0] < m_.n_ && cols[0] != r && cols[1] == m_.n_ + r)
+        m_.link_rows_.push_back(r);
+    }
     std::vector<std::vector<int>> cols_of_row(m_.n_);
     std::vector<std::vector<int>> rows_of_col(m_.n_);
     for (int r = 0; r < m_.n_; ++r) {
@@ -554,6 +565,7 @@ class Compiler {
   int first_computed_ = 0;
   std::vector<uint8_t> const_;  // per slot: constant during a run
   std::vector<const Node*> pre_nodes_;
+  std::vector<char> derivative_row_;  // per row: F = d - y'[row] (an assigned or chained derivative)
   Tape* tape_ = nullptr;
   int next_ = 0;
 };

@@ -126,6 +126,7 @@ class CompiledModel {
   std::vector<int> residual_slot_;                 // per row
   std::vector<int> row_equation_;
   std::vector<int> chain_row_;  // state rows whose derivative is itself a state (F = y[der] - y')
+  std::vector<int> link_rows_;  // rows F = d(y_j) - y'[row] (see sim::DaeSystem::LinkRows)
   std::vector<EventRelation> relations_;
   std::vector<OutputSpec> outputs_;
   sim::SparsityPattern pattern_;
@@ -152,6 +153,7 @@ class Instance final : public sim::DaeSystem {
   const sim::SparsityPattern& Pattern() const override { return model_->pattern_; }
   int NumRoots() const override { return static_cast<int>(model_->relations_.size()); }
   int Roots(double t, const double* y, const double* yp, double* g) override;
+  std::span<const int> LinkRows() const override { return model_->link_rows_; }
 
   /// Evaluates every relation's value at (t, y, yp) into its mode; returns how many changed.
   /// `directions` (may be null) are IDA's root directions: a crossing in that direction decides

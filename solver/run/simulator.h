@@ -22,6 +22,8 @@ struct RunOptions {
   double atol = 1e-8;  // scaled by each variable's nominal value
   double max_step = 0.0;
   int max_event_iterations = 20;
+  /// See sim::IntegratorOptions::reduce_linear_system.
+  bool reduce_linear_system = true;
   /// Called now and then with the simulated time, for progress display; may be empty.
   std::function<void(double t)> progress;
 };

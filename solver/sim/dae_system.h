@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace netdae::sim {
@@ -33,6 +34,9 @@ class DaeSystem {
   /// Zero-crossing functions g(t, y, y'); IDA locates their sign changes.
   virtual int NumRoots() const { return 0; }
   virtual int Roots(double /*t*/, const double* /*y*/, const double* /*yp*/, double* /*g*/) { return kOk; }
+  /// Rows k whose residual is exactly y_j - y'_k for another unknown j (a derivative chain such as
+  /// der(phi) = w): the linear solver may eliminate y_k with them (see reduced_klu.h).
+  virtual std::span<const int> LinkRows() const { return {}; }
 };
 
 /// G(x) = 0 with a sparse Jacobian: the shape of every initialization pass.

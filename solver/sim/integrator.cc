@@ -19,6 +19,7 @@
 
 #include "core/base/error.h"
 #include "solver/sim/csc_matrix.h"
+#include "solver/sim/reduced_klu.h"
 #include "solver/sim/sundials_raii.h"
 
 namespace netdae::sim {
@@ -68,6 +69,7 @@ struct Integrator::Impl {
   std::vector<int> root_info;
   Counts base;  // totals from before the last IDAReInit
   long reinits = 0;
+  int linear_system_size = 0;
 
   // Callback diagnostics, reported only if IDA then fails.
   std::string callback_error;  // a caught exception
@@ -310,7 +312,15 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
 
   const SparsityPattern& pattern = system.Pattern();
   s.jac = MakeSparseMatrix(n, pattern.nnz(), ctx);
-  s.klu = MakeKluSolver(s.yy.get(), s.jac.get(), ctx);
+  s.linear_system_size = n;
+  if (options.reduce_linear_system && !system.LinkRows().empty()) {
+    ReductionPlan plan = ReductionPlan::Make(pattern, system.LinkRows());
+    if (!plan.links.empty()) {
+      s.linear_system_size = plan.m;
+      s.klu.reset(MakeReducedKluSolver(std::move(plan), ctx));
+    }
+  }
+  if (!s.klu) s.klu = MakeKluSolver(s.yy.get(), s.jac.get(), ctx);
   s.Check(IDASetLinearSolver(mem, s.klu.get(), s.jac.get()), "IDASetLinearSolver");
   s.Check(IDASetJacFn(mem, Impl::JacobianFn), "IDASetJacFn");
 
@@ -590,6 +600,7 @@ IntegratorStats Integrator::Stats() const {
   st.error_test_failures = s.base.error_test_failures + c.error_test_failures;
   st.root_evals = s.base.root_evals + c.root_evals;
   st.reinits = s.reinits;
+  st.linear_system_size = s.linear_system_size;
   void* m = s.Mem();
   IDAGetLastOrder(m, &st.last_order);
   IDAGetCurrentOrder(m, &st.current_order);

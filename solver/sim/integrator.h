@@ -57,6 +57,9 @@ struct IntegratorOptions {
   bool fast_kernels = true;
   /// Blocked: the norms IDA takes several times per step run up to 4x faster (see fast_nvector.h).
   ReductionOrder reduction_order = ReductionOrder::kBlocked;
+  /// Eliminate the system's derivative-chain rows (DaeSystem::LinkRows, e.g. der(phi) = w) from
+  /// the iteration matrix before KLU factors it (see reduced_klu.h); off factors the full matrix.
+  bool reduce_linear_system = true;
   /// IDACalcIC limits; 0 = IDA's defaults (10 Newton iterations, 4 Jacobians, 5 step reductions).
   int ic_max_iterations = 0;
   int ic_max_jacobians = 0;
@@ -75,6 +78,7 @@ struct IntegratorStats {
   long error_test_failures = 0;
   long root_evals = 0;
   long reinits = 0;
+  int linear_system_size = 0;  // unknowns KLU factors: Size() less the eliminated chain rows
   int last_order = 0;         // order of the last successful step
   int current_order = 0;      // order to be tried next
   double last_step = 0.0;     // size of the last successful step

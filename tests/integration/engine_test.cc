@@ -35,24 +35,30 @@ TEST(Engine, TwoInertiasAndASpringOscillateAtTheAnalyticFrequency) {
   p.Build({"spring.tau", "J1.w", "J2.w"});
   EXPECT_EQ(p.compiled->NumStates(), 4);
   EXPECT_EQ(p.compiled->Size(), 4);  // the sorter leaves no algebraic unknowns for IDA
-  run::RunOptions o;
-  o.stop = 10.0;
-  o.interval = 1e-3;
-  o.rtol = 1e-9;
-  o.atol = 1e-11;
-  run::MemorySink sink;
-  const run::RunResult r = p.Run(o, sink);
-  ASSERT_TRUE(r.ok) << r.message;
-  const std::vector<double> tau = sink.Column("spring.tau");
-  const std::vector<double> zeros = RisingZeros(sink.times(), tau);
-  ASSERT_GE(zeros.size(), 10u);
-  const double period = (zeros.back() - zeros.front()) / static_cast<double>(zeros.size() - 1);
-  const double omega = 2 * M_PI / period;
-  const double expected = std::sqrt(c * (J1 + J2) / (J1 * J2));
-  EXPECT_NEAR(omega / expected, 1.0, 1e-4);
-  // Momentum is conserved: J1 w1 + J2 w2 = J1 * 1.
-  const std::vector<double> w1 = sink.Column("J1.w"), w2 = sink.Column("J2.w");
-  for (size_t i = 0; i < w1.size(); i += 500) EXPECT_NEAR(J1 * w1[i] + J2 * w2[i], J1, 1e-7);
+  // The same with the angles' rows der(phi) = w eliminated before KLU (the default) and without.
+  for (const bool reduce : {true, false}) {
+    SCOPED_TRACE(reduce ? "derivative-chain rows eliminated" : "full iteration matrix");
+    run::RunOptions o;
+    o.stop = 10.0;
+    o.interval = 1e-3;
+    o.rtol = 1e-9;
+    o.atol = 1e-11;
+    o.reduce_linear_system = reduce;
+    run::MemorySink sink;
+    const run::RunResult r = p.Run(o, sink);
+    ASSERT_TRUE(r.ok) << r.message;
+    EXPECT_EQ(r.stats.linear_system_size, reduce ? 2 : 4);
+    const std::vector<double> tau = sink.Column("spring.tau");
+    const std::vector<double> zeros = RisingZeros(sink.times(), tau);
+    ASSERT_GE(zeros.size(), 10u);
+    const double period = (zeros.back() - zeros.front()) / static_cast<double>(zeros.size() - 1);
+    const double omega = 2 * M_PI / period;
+    const double expected = std::sqrt(c * (J1 + J2) / (J1 * J2));
+    EXPECT_NEAR(omega / expected, 1.0, 1e-4);
+    // Momentum is conserved: J1 w1 + J2 w2 = J1 * 1.
+    const std::vector<double> w1 = sink.Column("J1.w"), w2 = sink.Column("J2.w");
+    for (size_t i = 0; i < w1.size(); i += 500) EXPECT_NEAR(J1 * w1[i] + J2 * w2[i], J1, 1e-7);
+  }
 }
 
 }  // namespace

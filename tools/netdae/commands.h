@@ -29,6 +29,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   bool stats = false;
   bool quiet = false;
+  bool full_matrix = false;
 };
 CLI::App* AddRun(CLI::App& app, RunArgs& args);
 int RunRun(const RunArgs& args);

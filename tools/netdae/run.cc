@@ -21,6 +21,9 @@ CLI::App* AddRun(CLI::App& app, RunArgs& args) {
   c->add_option("--set", args.sets, "override a parameter: PATH=VALUE, e.g. fw.J=0.74 (repeatable)");
   c->add_flag("--stats", args.stats, "print solver statistics and where the time went");
   c->add_flag("-q,--quiet", args.quiet, "no progress line");
+  c->add_flag("--full-matrix", args.full_matrix,
+              "factor IDA's whole iteration matrix, without eliminating the derivative-chain rows "
+              "(der(phi) = w) first; for comparison");
   c->footer("Example: netdae run examples/two_inertias.json -o out.csv --set spring.c=200 --stats");
   return c;
 }
@@ -97,6 +100,7 @@ int RunRun(const RunArgs& args) {
     info.parameters.emplace_back(s.loaded.flat.parameters[i].name, s.loaded.parameter_values[i]);
   std::unique_ptr<run::ResultSink> sink = results::OpenWriter(out, info);
 
+  ro.reduce_linear_system = !args.full_matrix;
   Progress progress(ro.start, ro.stop, !args.quiet);
   ro.progress = [&](double t) { progress.Update(t); };
   const run::RunResult r = run::Simulate(s.compiled, s.loaded.parameter_values, ro, *sink);
@@ -106,6 +110,10 @@ int RunRun(const RunArgs& args) {
     const auto& st = r.stats;
     std::cerr << "statistics:\n"
               << "  unknowns (IDA): " << s.compiled->Size() << " (" << s.compiled->NumStates() << " states)\n"
+              << "  linear system (KLU): " << st.linear_system_size << " unknowns";
+    if (st.linear_system_size > 0 && st.linear_system_size < s.compiled->Size())
+      std::cerr << " (" << s.compiled->Size() - st.linear_system_size << " derivative-chain rows eliminated)";
+    std::cerr << "\n"
               << "  steps: " << st.steps << "\n"
               << "  residual evaluations: " << st.residual_evals << "\n"
               << "  Jacobian evaluations: " << st.jacobian_evals << " (" << s.compiled->NumColors()
