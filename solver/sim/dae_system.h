@@ -34,8 +34,9 @@ class DaeSystem {
   /// Zero-crossing functions g(t, y, y'); IDA locates their sign changes.
   virtual int NumRoots() const { return 0; }
   virtual int Roots(double /*t*/, const double* /*y*/, const double* /*yp*/, double* /*g*/) { return kOk; }
-  /// Rows k whose residual is exactly y_j - y'_k for another unknown j (a derivative chain such as
-  /// der(phi) = w): the linear solver may eliminate y_k with them (see reduced_klu.h).
+  /// Rows k whose residual is F_k = d(t, y_j) - y'_k for one other unknown j and nothing else (a
+  /// derivative chain such as der(phi) = w). Their Jacobian row is d'(y_j) at column j and exactly
+  /// -cj at column k, so the linear solver may eliminate y_k with them (see reduced_klu.h).
   virtual std::span<const int> LinkRows() const { return {}; }
 };
 

@@ -1,9 +1,9 @@
 // solver/sim/reduced_klu.h: a direct linear solver for IDA that eliminates the derivative-chain
-// rows (F_k = y_j - y'_k, such as der(phi) = w) from the iteration matrix and factors the rest
+// rows (F_k = d(y_j) - y'_k, such as der(phi) = w) from the iteration matrix and factors the rest
 // with SUNLinSol_KLU.
 //
-// Row k of such a chain has two entries, -cj at column k and 1 at column j, so its unknown is
-// d_k = (b_k - d_j) / (-cj) once d_j is known. Substituting that into the other rows (a Schur
+// Row k of such a chain has two entries, -cj at column k and a = d'(y_j) at column j, so its
+// unknown is d_k = (b_k - a d_j) / (-cj) once d_j is known. Substituting that into the other rows (a Schur
 // complement on a diagonal block, exact, no pivoting choice involved) leaves a system in the other
 // unknowns whose column j gains column k's entries divided by cj. For a mechanical model, where
 // every angle's row is such a link, the factored system is the speeds' alone: half the size, and
