@@ -229,11 +229,21 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
     set_stop_time(t_next);
     return t_next;
   };
+  // A restart at a sample tick that only changed held values (no crossing, no mode, no reinit) is
+  // much like the one at the tick before: its first step is tried at the size the previous such
+  // restart's first step was accepted at, doubled if that one passed at once. IDA's own estimate,
+  // 0.5 / ||y'||, is far smaller after a tick (ASV tripod: 3e-7 s, where carried sizes are
+  // accepted at a median 1.8e-5 s), and each doubling up from it costs a step and, as c_j halves,
+  // a Jacobian (ten steps and 7.6 Jacobians in the first 0.15 ms of a tick, now six and 2.8). The
+  // error test still judges every step.
+  double tick_initial_step = 0.0;
+  bool last_restart_at_tick = false;
   // Event iteration at time t: modes, when-clauses and sampled ticks until nothing changes, then a
   // consistent restart. Returns false (after fail) when it does not settle.
   std::string event_error;
   auto handle_event = [&](double t, const std::vector<int>* roots, const std::vector<char>& due) -> bool {
     bool changed = false;
+    bool only_held_values = roots == nullptr;  // no crossing, and (below) no mode change or reinit
     inst.SetKeepTies(roots != nullptr);
     struct Reset {
       compile::Instance& i;
@@ -254,7 +264,12 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
     // A consistent restart at t for the modes as they are.
     auto restart = [&]() {
       if (!ida) return true;
-      ida->Reinit(t, y, yp);
+      if (last_restart_at_tick) {
+        const sim::Integrator::FirstStep first = ida->FirstStepTaken();
+        if (first.size > 0) tick_initial_step = first.first_try ? 2 * first.size : first.size;
+      }
+      last_restart_at_tick = only_held_values;
+      ida->Reinit(t, y, yp, only_held_values ? tick_initial_step : 0.0);
       const double tnext = std::min(options.stop, t + 1e-6 * std::max(1.0, std::fabs(t)) + 1e-10);
       const sim::CalcIcResult ic = ida->CalcIC(tnext > t ? tnext : t + 1e-10, y.data(), yp.data());
       if (!ic.ok) event_error = "re-initialization after an event failed (" + ic.flag_name + ": " + ic.message + ")";
@@ -281,6 +296,7 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
       std::iota(combos.begin(), combos.end(), 0u);
       std::stable_sort(combos.begin(), combos.end(),
                        [](unsigned a, unsigned b) { return std::popcount(a) < std::popcount(b); });
+      only_held_values = false;
       for (unsigned combo : combos) {
         inst.RestoreEventState(base);
         for (size_t b = 0; b < flipping.size(); ++b) inst.SetRelationMode(flipping[b], (combo >> b) & 1u);
@@ -319,8 +335,10 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
             if (more == 0) break;
             c += more;
           }
+          if (c > 0) only_held_values = false;
           bool reinit = false;
           c += inst.FireWhenClauses(t, y.data(), yp.data(), first ? due : std::vector<char>{}, &reinit);
+          if (reinit) only_held_values = false;
           first = false;
           if (c == 0) break;
           changes += c;

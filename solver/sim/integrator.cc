@@ -58,6 +58,11 @@ struct Integrator::Impl {
   double t_last = 0.0;  // time of the last returned state
   double t_init = 0.0;  // time of the last IDAInit / IDAReInit
   bool stepped_since_init = false;
+  // The first step's size when none is carried into a restart (IntegratorOptions::initial_step,
+  // 0 for IDA's estimate); whether the last Reinit carried one; and what that first step was.
+  double default_initial_step = 0.0;
+  bool carried_initial_step = false;
+  FirstStep first_step;
   std::vector<double> error_share;   // see IntegratorStats::error_share
   NVectorPtr scratch_e, scratch_w;
   // IDAReInit zeroes IDA's own counters, but the linear solver interface zeroes its Jacobian count
@@ -90,6 +95,7 @@ struct Integrator::Impl {
   void ClearDiagnostics();
   std::string Diagnostics() const;
   void ReinitInternal(double t, const double* y, const double* yp);
+  int TakeFirstStep(double tout, double* tret);
   void EstimateAlgebraicRates(double t);
 
   // EstimateAlgebraicRates' matrix and solver, made on first use.
@@ -167,6 +173,7 @@ void Integrator::Impl::ReinitInternal(double t, const double* y, const double* y
   t_init = t_last = t;
   stepped_since_init = false;
   solver_used_since_init = false;
+  first_step = {};
   // IDAReInit keeps the stop time in some SUNDIALS versions and not in others: set it again.
   if (stop_time_set && stop_time > t) Check(IDASetStopTime(Mem(), stop_time), "IDASetStopTime");
 }
@@ -345,6 +352,7 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
   if (options.min_step > 0) s.Check(IDASetMinStep(mem, options.min_step), "IDASetMinStep");
   if (options.initial_step > 0) {
     s.Check(IDASetInitStep(mem, options.initial_step), "IDASetInitStep");
+    s.default_initial_step = options.initial_step;
   }
   if (options.max_order > 0) s.Check(IDASetMaxOrd(mem, options.max_order), "IDASetMaxOrd");
   if (options.max_nonlinear_iterations > 0) {
@@ -476,6 +484,9 @@ CalcIcResult Integrator::CalcIC(double tout1, double* y, double* yp) {
   }
   const double* ycons = NV_DATA_S(s.yy.get());
   const double* ypcons = NV_DATA_S(s.yp.get());
+  // TakeFirstStep's fallback restarts from here.
+  s.init_y.assign(ycons, ycons + s.n);
+  s.init_yp.assign(ypcons, ypcons + s.n);
   if (y != nullptr) std::copy(ycons, ycons + s.n, y);
   if (yp != nullptr) std::copy(ypcons, ypcons + s.n, yp);
   result.ok = true;
@@ -502,7 +513,13 @@ AdvanceResult Integrator::AdvanceTo(double tout, double* y, double* yp) {
   s.ClearDiagnostics();
   double tret = s.t_last;
   s.solver_used_since_init = true;
-  const int flag = IDASolve(s.Mem(), tout, &tret, s.yy.get(), s.yp.get(), IDA_NORMAL);
+  int flag = IDA_SUCCESS;
+  if (!s.stepped_since_init) {
+    flag = s.TakeFirstStep(tout, &tret);
+    // Past tout already (or at a stop time at or past it): IDA_NORMAL interpolates back to tout.
+    if (flag == IDA_TSTOP_RETURN && (tret - tout) * (tout - s.t_init) >= 0) flag = IDA_SUCCESS;
+  }
+  if (flag == IDA_SUCCESS) flag = IDASolve(s.Mem(), tout, &tret, s.yy.get(), s.yp.get(), IDA_NORMAL);
   s.stepped_since_init = true;
   if (flag >= 0 && IDAGetEstLocalErrors(s.Mem(), s.scratch_e.get()) == IDA_SUCCESS &&
       IDAGetErrWeights(s.Mem(), s.scratch_w.get()) == IDA_SUCCESS) {
@@ -536,14 +553,45 @@ AdvanceResult Integrator::AdvanceTo(double tout, double* y, double* yp) {
   return result;
 }
 
-void Integrator::Reinit(double t, std::span<const double> y, std::span<const double> yp) {
+void Integrator::Reinit(double t, std::span<const double> y, std::span<const double> yp, double initial_step) {
   Impl& s = *impl_;
   if (y.size() != static_cast<size_t>(s.n) || yp.size() != static_cast<size_t>(s.n)) {
     throw Error("Integrator::Reinit: state has " + std::to_string(y.size()) + " / " +
                 std::to_string(yp.size()) + " entries, the system has " + std::to_string(s.n));
   }
   s.ClearDiagnostics();
+  s.carried_initial_step = initial_step > 0;
+  s.Check(IDASetInitStep(s.Mem(), s.carried_initial_step ? initial_step : s.default_initial_step), "IDASetInitStep");
   s.ReinitInternal(t, y.data(), yp.data());
+}
+
+Integrator::FirstStep Integrator::FirstStepTaken() const { return impl_->first_step; }
+
+// The first step after (re)initialization, alone (IDA_ONE_STEP takes the same step IDA_NORMAL
+// would), to record its size. A carried initial step that fails even after IDA's own cuts (ten
+// error test or convergence failures) is dropped: the restart is made again with IDA's estimate.
+int Integrator::Impl::TakeFirstStep(double tout, double* tret) {
+  int flag = IDASolve(Mem(), tout, tret, yy.get(), yp.get(), IDA_ONE_STEP);
+  if (flag < 0 && carried_initial_step && callback_error.empty()) {
+    carried_initial_step = false;
+    Check(IDASetInitStep(Mem(), default_initial_step), "IDASetInitStep");
+    const std::vector<double> y0 = init_y, yp0 = init_yp;
+    ReinitInternal(t_init, y0.data(), yp0.data());
+    --reinits;  // internal, not the caller's re-initialization
+    ClearDiagnostics();
+    solver_used_since_init = true;
+    *tret = t_init;
+    flag = IDASolve(Mem(), tout, tret, yy.get(), yp.get(), IDA_ONE_STEP);
+  }
+  if (flag >= 0) {
+    long failures = 0, conv_failures = 0;
+    IDAGetNumErrTestFails(Mem(), &failures);
+    IDAGetNumNonlinSolvConvFails(Mem(), &conv_failures);
+    IDAGetLastStep(Mem(), &first_step.size);
+    first_step.size = std::fabs(first_step.size);
+    first_step.first_try = failures == 0 && conv_failures == 0;
+  }
+  return flag;
 }
 
 void Integrator::SetStopTime(double t_stop) {

@@ -154,7 +154,20 @@ class Integrator {
 
   /// Restarts at (t, y, yp) after a discontinuity (IDAReInit): history, step size and order are
   /// dropped, the root functions and options stay. Follow with CalcIC if y may be inconsistent.
-  void Reinit(double t, std::span<const double> y, std::span<const double> yp);
+  /// initial_step > 0 is the size the first step after the restart is tried at (IDASetInitStep;
+  /// the error test still decides, and if that first step fails altogether it is retried once from
+  /// IDA's own estimate); 0 leaves it to IntegratorOptions::initial_step or IDA's estimate
+  /// 0.5 / ||y'||, which after an event is often far smaller than the step IDA then accepts.
+  void Reinit(double t, std::span<const double> y, std::span<const double> yp, double initial_step = 0.0);
+
+  /// The first step since the last construction or Reinit: its size once taken (0 before), and
+  /// whether it passed at the size first tried (no error test or convergence failure). A caller
+  /// restarting at similar events can pass the size on as the next Reinit's initial_step.
+  struct FirstStep {
+    double size = 0.0;
+    bool first_try = false;
+  };
+  FirstStep FirstStepTaken() const;
 
   /// IDA will not step past t_stop and AdvanceTo returns kReachedStopTime there. The stop time is
   /// used once: after it has been reached, integration beyond it needs no further call.
