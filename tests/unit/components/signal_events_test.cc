@@ -177,6 +177,64 @@ TEST(SignalEvents, SamplerAndZeroOrderHoldHoldTheLastSample) {
   }
 }
 
+// A digital controller's sample and hold driving a lightly damped plant (the ASV's servovalves
+// behind their 10 ms zero-order holds): every tick steps the plant's input, so IDA restarts at each.
+// The answer is exact tick by tick (the input is constant between ticks), and the restarts after
+// the first try their first step at the size the tick before accepted rather than at IDA's
+// estimate 0.5/||y'||, which took a step and a Jacobian per doubling of h.
+TEST(SignalEvents, ZeroOrderHoldIntoASecondOrderPlantRestartsCheaplyAtEachTick) {
+  const double T = 0.01, w = 2 * M_PI * 60, D = 0.1, f = 3.0;
+  Pipeline p;
+  p.Add("sine", "signal.Sine");
+  p.Add("zoh", "signal.ZeroOrderHold");
+  p.Add("plant", "signal.SecondOrder");
+  p.Set("sine.f", f);
+  p.Set("zoh.samplePeriod", T);
+  p.Set("plant.w", w);
+  p.Set("plant.D", D);
+  p.Start("plant.y", 0.0);
+  p.Start("plant.yd", 0.0);
+  p.Connect({"sine.y", "zoh.u"});
+  p.Connect({"zoh.y", "plant.u"});
+  run::RunResult r;
+  const double stop = 0.5;
+  const auto sink = RunModel(p, {"zoh.y", "plant.y", "plant.yd"}, Options(stop, T / 4, 1e-6, 1e-8), &r);
+  ASSERT_FALSE(sink.times().empty());
+  // x'' + 2 D w x' + w^2 x = w^2 u_k on [kT, (k+1)T) with u_k = sin(2 pi f k T), x(0) = x'(0) = 0.
+  const double wd = w * std::sqrt(1 - D * D);
+  auto propagate = [&](double u, double x, double v, double tau, double* xo, double* vo) {
+    const double e0 = x - u, c = (v + D * w * e0) / wd, decay = std::exp(-D * w * tau);
+    *xo = u + decay * (e0 * std::cos(wd * tau) + c * std::sin(wd * tau));
+    *vo = decay * (-D * w * (e0 * std::cos(wd * tau) + c * std::sin(wd * tau)) +
+                   wd * (-e0 * std::sin(wd * tau) + c * std::cos(wd * tau)));
+  };
+  const auto& t = sink.times();
+  const auto x = sink.Column("plant.y"), v = sink.Column("plant.yd");
+  double max_err = 0.0, max_err_v = 0.0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    // At a tick the row is the left limit: the input of the interval before.
+    int k_now = static_cast<int>(std::floor(t[i] / T + 1e-9));
+    if (k_now > 0 && std::fabs(t[i] - k_now * T) < 1e-9) --k_now;
+    double xe = 0.0, ve = 0.0;
+    for (int k = 0; k <= k_now; ++k) {
+      const double tau = std::min(T, t[i] - k * T);
+      propagate(std::sin(2 * M_PI * f * k * T), xe, ve, tau, &xe, &ve);
+    }
+    max_err = std::max(max_err, std::fabs(x[i] - xe));
+    max_err_v = std::max(max_err_v, std::fabs(v[i] - ve) / w);
+  }
+  std::printf("zoh into second order: max |y - exact| = %.2e, max |yd - exact| / w = %.2e, steps %ld, "
+              "Jacobians %ld, %ld events\n",
+              max_err, max_err_v, r.stats.steps, r.stats.jacobian_evals, r.events);
+  EXPECT_LT(max_err, 1e-4);
+  EXPECT_LT(max_err_v, 1e-4);
+  EXPECT_EQ(r.events, static_cast<long>(stop / T + 0.5));  // every tick changes the held value
+  // Measured: 3,569 steps and 662 Jacobians (13 a tick); from IDA's estimate at every tick they
+  // were 4,011 and 1,204 (24 a tick: about one per doubling of h).
+  EXPECT_LT(r.stats.steps, 3800);
+  EXPECT_LT(r.stats.jacobian_evals, 900);
+}
+
 TEST(SignalEvents, SequencerWalksItsSegmentsInOrder) {
   // Three timed segments (exit when elapsed > T_k), cyclic back to segment 2. Entering a segment
   // resets elapsed, so the next segment's exit condition (a comparator on elapsed) must be read

@@ -477,6 +477,52 @@ TEST(SimIntegratorReinit, BouncingBallRestartsAtEachImpact) {
   EXPECT_GT(stats.steps, 5 * 5);  // summed over the restarts, not just the last flight
 }
 
+// A restart can carry the first step's size: the first step is tried at it, FirstStepTaken reports
+// what was accepted, and a size the error test cannot cut down to in IDA's ten tries is dropped
+// for IDA's own estimate. The solution is the same within the tolerances either way.
+TEST(SimIntegratorReinit, CarriedInitialStepIsTriedAndATooLargeOneFallsBack) {
+  const double w = 2.0 * M_PI;
+  Oscillator system(w);
+  IntegratorOptions options;
+  options.rtol = 1e-8;
+  options.atol = 1e-10;
+  const std::vector<double> y0 = {1.0, 0.0}, yp0 = {0.0, -w * w};
+  Integrator integrator(system, 0.0, y0, yp0, std::vector<double>{1.0, 1.0}, options);
+  EXPECT_EQ(integrator.FirstStepTaken().size, 0.0);  // no step yet
+  double y[2], yp[2];
+  ASSERT_EQ(integrator.AdvanceTo(0.25, y, yp).status, AdvanceStatus::kReachedTout);
+  // IDA's estimate, 0.5 / ||y'||: far below what the error test allows.
+  const Integrator::FirstStep estimated = integrator.FirstStepTaken();
+  EXPECT_GT(estimated.size, 0.0);
+  EXPECT_LT(estimated.size, 1e-6);
+
+  auto restart_and_check = [&](double t, double initial_step) {
+    const std::vector<double> ys(y, y + 2), yps(yp, yp + 2);
+    integrator.Reinit(t, ys, yps, initial_step);
+    const AdvanceResult r = integrator.AdvanceTo(t + 0.25, y, yp);
+    EXPECT_EQ(r.status, AdvanceStatus::kReachedTout) << r.flag_name << ": " << r.message;
+    EXPECT_NEAR(y[0], std::cos(w * (t + 0.25)), 1e-6) << "restart at " << t << " with " << initial_step;
+    EXPECT_NEAR(y[1], -w * std::sin(w * (t + 0.25)), 1e-6 * w) << "restart at " << t << " with " << initial_step;
+    return integrator.FirstStepTaken();
+  };
+  // A size order 1 accepts at once is the first step.
+  const Integrator::FirstStep carried = restart_and_check(0.25, 1e-5);
+  EXPECT_DOUBLE_EQ(carried.size, 1e-5);
+  EXPECT_TRUE(carried.first_try);
+  // Too large to pass, small enough for IDA's cuts: a smaller first step, not at the first try.
+  const Integrator::FirstStep cut = restart_and_check(0.5, 1e-2);
+  EXPECT_LT(cut.size, 1e-2);
+  EXPECT_FALSE(cut.first_try);
+  // Far beyond IDA's ten cuts (1e7 * 0.25^10 ~ 10 s): the restart falls back to IDA's estimate.
+  const Integrator::FirstStep fallback = restart_and_check(0.75, 1e7);
+  EXPECT_GT(fallback.size, 0.0);
+  EXPECT_LT(fallback.size, 1e-6);
+  // Without a carried size the restart takes IDA's estimate again, not the size carried before.
+  const Integrator::FirstStep plain = restart_and_check(1.0, 0.0);
+  EXPECT_LT(plain.size, 1e-6);
+  EXPECT_EQ(integrator.Stats().reinits, 4);  // the fallback's second restart is internal
+}
+
 // ---------------------------------------------------------------------------------------------
 // Failures are reported, never thrown through IDA.
 class Throwing final : public DaeSystem {
