@@ -231,10 +231,12 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
   };
   // A restart at a sample tick that only changed held values (no crossing, no mode, no reinit) is
   // much like the one at the tick before: its first step is tried at the size the previous such
-  // restart's first step was accepted at, doubled if that one passed at once. IDA's own estimate,
+  // restart's first step was accepted at, a quarter larger if that one passed at once (doubling
+  // instead takes as many steps but sits at the edge of the error test: on the ASV standing run
+  // 660 error-test failures against 558, and twice the global error). IDA's own estimate,
   // 0.5 / ||y'||, is far smaller after a tick (ASV tripod: 3e-7 s, where carried sizes are
   // accepted at a median 1.8e-5 s), and each doubling up from it costs a step and, as c_j halves,
-  // a Jacobian (ten steps and 7.6 Jacobians in the first 0.15 ms of a tick, now six and 2.8). The
+  // a Jacobian (10.6 steps and 7.6 Jacobians in the first 0.15 ms of a tick, now 5.6 and 2.8). The
   // error test still judges every step.
   double tick_initial_step = 0.0;
   bool last_restart_at_tick = false;
@@ -266,7 +268,7 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
       if (!ida) return true;
       if (last_restart_at_tick) {
         const sim::Integrator::FirstStep first = ida->FirstStepTaken();
-        if (first.size > 0) tick_initial_step = first.first_try ? 2 * first.size : first.size;
+        if (first.size > 0) tick_initial_step = first.first_try ? 1.25 * first.size : first.size;
       }
       last_restart_at_tick = only_held_values;
       ida->Reinit(t, y, yp, only_held_values ? tick_initial_step : 0.0);

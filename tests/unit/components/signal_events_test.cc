@@ -229,9 +229,9 @@ TEST(SignalEvents, ZeroOrderHoldIntoASecondOrderPlantRestartsCheaplyAtEachTick) 
   EXPECT_LT(max_err, 1e-4);
   EXPECT_LT(max_err_v, 1e-4);
   EXPECT_EQ(r.events, static_cast<long>(stop / T + 0.5));  // every tick changes the held value
-  // Measured: 3,569 steps and 662 Jacobians (13 a tick); from IDA's estimate at every tick they
+  // Measured: 3,700 steps and 686 Jacobians (14 a tick); from IDA's estimate at every tick they
   // were 4,011 and 1,204 (24 a tick: about one per doubling of h).
-  EXPECT_LT(r.stats.steps, 3800);
+  EXPECT_LT(r.stats.steps, 3850);
   EXPECT_LT(r.stats.jacobian_evals, 900);
 }
 
