@@ -233,7 +233,8 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
   // much like the one at the tick before: its first step is tried at the size the previous such
   // restart's first step was accepted at, a quarter larger if that one passed at once (doubling
   // instead takes as many steps but sits at the edge of the error test: on the ASV standing run
-  // 660 error-test failures against 558, and twice the global error). IDA's own estimate,
+  // 660 error-test failures against 558, and twice the global error of IDA's own start, where
+  // this has at most 1.6 times and in some unknowns less). IDA's own estimate,
   // 0.5 / ||y'||, is far smaller after a tick (ASV tripod: 3e-7 s, where carried sizes are
   // accepted at a median 1.8e-5 s), and each doubling up from it costs a step and, as c_j halves,
   // a Jacobian (10.6 steps and 7.6 Jacobians in the first 0.15 ms of a tick, now 5.6 and 2.8). The
