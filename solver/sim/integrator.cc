@@ -319,15 +319,10 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
 
   const SparsityPattern& pattern = system.Pattern();
   s.jac = MakeSparseMatrix(n, pattern.nnz(), ctx);
-  s.linear_system_size = n;
-  if (options.reduce_linear_system && !system.LinkRows().empty()) {
-    ReductionPlan plan = ReductionPlan::Make(pattern, system.LinkRows());
-    if (!plan.links.empty()) {
-      s.linear_system_size = plan.m;
-      s.klu.reset(MakeReducedKluSolver(std::move(plan), ctx));
-    }
-  }
-  if (!s.klu) s.klu = MakeKluSolver(s.yy.get(), s.jac.get(), ctx);
+  ReductionPlan plan = ReductionPlan::Make(
+      pattern, options.reduce_linear_system ? system.LinkRows() : std::span<const int>{});
+  s.linear_system_size = plan.m;
+  s.klu.reset(MakeReducedKluSolver(std::move(plan), s.jac.get(), ctx));
   s.Check(IDASetLinearSolver(mem, s.klu.get(), s.jac.get()), "IDASetLinearSolver");
   s.Check(IDASetJacFn(mem, Impl::JacobianFn), "IDASetJacFn");
 

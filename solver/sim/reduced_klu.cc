@@ -128,10 +128,12 @@ namespace {
 struct ReducedKlu {
   ReductionPlan plan;
   NVectorPtr xr, br;
-  MatrixPtr a_red;
+  MatrixPtr a_red;  // null when the plan eliminates nothing: KLU factors IDA's matrix itself
   LinearSolverPtr inner;
+  bool factored = false;  // the inner solver holds an analysis and a factorization
+  long analyses = 0;      // symbolic analyses so far (first factorization and recoveries)
   std::vector<double> inv_pivot, ratio;  // per link
-  std::vector<double> rhs_coef;                  // per right-hand-side term, set at each setup
+  std::vector<double> rhs_coef;          // per right-hand-side term, set at each setup
 };
 
 ReducedKlu* Content(SUNLinearSolver s) { return static_cast<ReducedKlu*>(s->content); }
@@ -139,11 +141,34 @@ ReducedKlu* Content(SUNLinearSolver s) { return static_cast<ReducedKlu*>(s->cont
 SUNLinearSolver_Type GetType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
 SUNLinearSolver_ID GetId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 
-int Initialize(SUNLinearSolver s) { return SUNLinSolInitialize(Content(s)->inner.get()); }
+// IDA initializes its linear solver again at every IDAReInit, and SUNLinSol_KLU then forgets its
+// analysis: at every event, KLU would order and factor afresh although the pattern is fixed. So
+// the inner solver is initialized once; after a restart Setup refactors with the pivot order it
+// has, as it does between restarts, and only if that fails starts over with a fresh analysis.
+int Initialize(SUNLinearSolver s) {
+  ReducedKlu& r = *Content(s);
+  return r.factored ? SUNLS_SUCCESS : SUNLinSolInitialize(r.inner.get());
+}
+
+int SetupInner(ReducedKlu& r, SUNMatrix m) {
+  const bool refactor = r.factored;
+  if (!refactor) ++r.analyses;
+  int rc = SUNLinSolSetup(r.inner.get(), m);
+  if (rc != SUNLS_SUCCESS && refactor) {
+    // The old pivot order met a zero pivot (or SUNLinSol_KLU's condition check failed): analyse
+    // and factor this matrix from scratch.
+    ++r.analyses;
+    rc = SUNLinSolInitialize(r.inner.get());
+    if (rc == SUNLS_SUCCESS) rc = SUNLinSolSetup(r.inner.get(), m);
+  }
+  r.factored = rc == SUNLS_SUCCESS;
+  return rc;
+}
 
 int Setup(SUNLinearSolver s, SUNMatrix a) {
   ReducedKlu& r = *Content(s);
   const ReductionPlan& p = r.plan;
+  if (!r.a_red) return SetupInner(r, a);
   const double* full = SM_DATA_S(a);
   for (size_t l = 0; l < p.links.size(); ++l) {
     const double pivot = full[p.links[l].pivot_nz];
@@ -162,12 +187,13 @@ int Setup(SUNLinearSolver s, SUNMatrix a) {
     const ReductionPlan::Term& t = p.rhs[i];
     r.rhs_coef[i] = full[t.src] * r.inv_pivot[t.link];
   }
-  return SUNLinSolSetup(r.inner.get(), r.a_red.get());
+  return SetupInner(r, r.a_red.get());
 }
 
-int Solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype tol) {
+int Solve(SUNLinearSolver s, SUNMatrix a, N_Vector x, N_Vector b, sunrealtype tol) {
   ReducedKlu& r = *Content(s);
   const ReductionPlan& p = r.plan;
+  if (!r.a_red) return SUNLinSolSolve(r.inner.get(), a, x, b, tol);
   // x may be b itself. The kept and the eliminated indices are disjoint, so b's eliminated entries
   // are still there to read after x's kept ones are written.
   const double* bb = NV_DATA_S(b);
@@ -218,17 +244,24 @@ int Free(SUNLinearSolver s) {
 
 }  // namespace
 
-SUNLinearSolver MakeReducedKluSolver(ReductionPlan plan, SUNContext ctx) {
-  NETDAE_CHECK(!plan.links.empty());
+long KluAnalyses(SUNLinearSolver s) {
+  return s != nullptr && s->ops->setup == Setup ? Content(s)->analyses : -1;
+}
+
+SUNLinearSolver MakeReducedKluSolver(ReductionPlan plan, SUNMatrix full, SUNContext ctx) {
   auto content = std::make_unique<ReducedKlu>();
   ReducedKlu& r = *content;
   r.plan = std::move(plan);
   const ReductionPlan& p = r.plan;
   r.xr = MakeSerialVector(p.m, ctx);
-  r.br = MakeSerialVector(p.m, ctx);
-  r.a_red = MakeSparseMatrix(p.m, std::max<int64_t>(p.pattern.nnz(), 1), ctx);
-  WritePattern(p.pattern, r.a_red.get());
-  r.inner = MakeKluSolver(r.xr.get(), r.a_red.get(), ctx);
+  if (p.links.empty()) {
+    r.inner = MakeKluSolver(r.xr.get(), full, ctx);
+  } else {
+    r.br = MakeSerialVector(p.m, ctx);
+    r.a_red = MakeSparseMatrix(p.m, std::max<int64_t>(p.pattern.nnz(), 1), ctx);
+    WritePattern(p.pattern, r.a_red.get());
+    r.inner = MakeKluSolver(r.xr.get(), r.a_red.get(), ctx);
+  }
   r.inv_pivot.assign(p.links.size(), 0.0);
   r.ratio.assign(p.links.size(), 0.0);
   r.rhs_coef.assign(p.rhs.size(), 0.0);

@@ -58,8 +58,14 @@ struct ReductionPlan {
 };
 
 /// A SUNLinearSolver of type DIRECT for IDA: setup forms the reduced matrix from IDA's full one and
-/// factors it with an inner SUNLinSol_KLU; solve eliminates, solves and back-substitutes. The plan
-/// must have at least one link. The caller owns the returned solver (SUNLinSolFree frees it all).
-SUNLinearSolver MakeReducedKluSolver(ReductionPlan plan, SUNContext ctx);
+/// factors it with an inner SUNLinSol_KLU; solve eliminates, solves and back-substitutes. With a
+/// plan that has no links, KLU factors IDA's matrix `full` itself. Either way KLU's analysis (its
+/// fill-reducing order) is kept across IDA's re-initializations, since the pattern never changes:
+/// after a restart the matrix is refactored with the pivot order it has, and analysed afresh only
+/// if that fails. The caller owns the returned solver (SUNLinSolFree frees it all).
+SUNLinearSolver MakeReducedKluSolver(ReductionPlan plan, SUNMatrix full, SUNContext ctx);
+
+/// How many symbolic analyses a solver from MakeReducedKluSolver has made (-1 for another solver).
+long KluAnalyses(SUNLinearSolver s);
 
 }  // namespace netdae::sim

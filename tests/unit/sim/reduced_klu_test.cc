@@ -136,10 +136,10 @@ TEST(ReducedKlu, SolvesLikeADenseLuOfTheFullMatrix) {
     RandomSystem s = MakeRandom(40, 15, 250.0, seed);
     ReductionPlan plan = ReductionPlan::Make(s.pattern, s.links);
     ASSERT_EQ(plan.links.size(), 15u);
-    LinearSolverPtr ls(MakeReducedKluSolver(std::move(plan), ctx.get()));
-    EXPECT_EQ(SUNLinSolGetType(ls.get()), SUNLINEARSOLVER_DIRECT);
     MatrixPtr a = MakeSparseMatrix(s.n, s.pattern.nnz(), ctx.get());
     WritePattern(s.pattern, a.get());
+    LinearSolverPtr ls(MakeReducedKluSolver(std::move(plan), a.get(), ctx.get()));
+    EXPECT_EQ(SUNLinSolGetType(ls.get()), SUNLINEARSOLVER_DIRECT);
     NVectorPtr x = MakeSerialVector(s.n, ctx.get());
     NVectorPtr b = MakeSerialVector(s.n, ctx.get());
     ASSERT_EQ(SUNLinSolInitialize(ls.get()), SUNLS_SUCCESS);
@@ -176,14 +176,77 @@ TEST(ReducedKlu, SolvesLikeADenseLuOfTheFullMatrix) {
 TEST(ReducedKlu, AZeroPivotIsARecoverableFailure) {
   ContextPtr ctx = MakeContext();
   RandomSystem s = MakeRandom(10, 3, 1.0, 7);
-  LinearSolverPtr ls(MakeReducedKluSolver(ReductionPlan::Make(s.pattern, s.links), ctx.get()));
   MatrixPtr a = MakeSparseMatrix(s.n, s.pattern.nnz(), ctx.get());
   WritePattern(s.pattern, a.get());
+  LinearSolverPtr ls(MakeReducedKluSolver(ReductionPlan::Make(s.pattern, s.links), a.get(), ctx.get()));
   std::copy(s.values.begin(), s.values.end(), SM_DATA_S(a.get()));
   SM_DATA_S(a.get())[s.pattern.colptr[1]] = 0.0;  // entry (1, 1): link row 1's pivot
   ASSERT_EQ(s.pattern.rowind[s.pattern.colptr[1]], 1);
   ASSERT_EQ(SUNLinSolInitialize(ls.get()), SUNLS_SUCCESS);
   EXPECT_EQ(SUNLinSolSetup(ls.get(), a.get()), SUNLS_PACKAGE_FAIL_REC);
+}
+
+// Solves a x = b with ls after setting up a with `values`; returns x.
+std::vector<double> SetupAndSolve(SUNLinearSolver ls, SUNMatrix a, const std::vector<double>& values,
+                                  const std::vector<double>& b, SUNContext ctx, int* setup_rc) {
+  std::copy(values.begin(), values.end(), SM_DATA_S(a));
+  *setup_rc = SUNLinSolSetup(ls, a);
+  const int n = static_cast<int>(b.size());
+  NVectorPtr x = MakeSerialVector(n, ctx), bv = MakeSerialVector(n, ctx);
+  std::copy(b.begin(), b.end(), NV_DATA_S(bv.get()));
+  if (*setup_rc == SUNLS_SUCCESS) {
+    EXPECT_EQ(SUNLinSolSolve(ls, a, x.get(), bv.get(), 0.0), SUNLS_SUCCESS);
+  }
+  return std::vector<double>(NV_DATA_S(x.get()), NV_DATA_S(x.get()) + n);
+}
+
+TEST(ReducedKlu, WithNothingToEliminateFactorsTheFullMatrix) {
+  ContextPtr ctx = MakeContext();
+  RandomSystem s = MakeRandom(30, 10, 50.0, 3);
+  MatrixPtr a = MakeSparseMatrix(s.n, s.pattern.nnz(), ctx.get());
+  WritePattern(s.pattern, a.get());
+  const ReductionPlan plan = ReductionPlan::Make(s.pattern, std::vector<int>{});
+  EXPECT_EQ(plan.m, s.n);
+  LinearSolverPtr ls(MakeReducedKluSolver(plan, a.get(), ctx.get()));
+  ASSERT_EQ(SUNLinSolInitialize(ls.get()), SUNLS_SUCCESS);
+  std::vector<double> b(s.n);
+  for (int i = 0; i < s.n; ++i) b[i] = std::cos(i);
+  int rc = 0;
+  const std::vector<double> x = SetupAndSolve(ls.get(), a.get(), s.values, b, ctx.get(), &rc);
+  ASSERT_EQ(rc, SUNLS_SUCCESS);
+  const Eigen::VectorXd want = Dense(s).partialPivLu().solve(Eigen::Map<const Eigen::VectorXd>(b.data(), s.n));
+  for (int i = 0; i < s.n; ++i) EXPECT_NEAR(x[i], want[i], 1e-12 * (1.0 + std::abs(want[i])));
+}
+
+TEST(ReducedKlu, KeepsItsAnalysisAcrossReinitializationAndStartsOverWhenTheOldPivotsFail) {
+  ContextPtr ctx = MakeContext();
+  const SparsityPattern full = Pattern(2, {{0, 1}, {0, 1}});
+  MatrixPtr a = MakeSparseMatrix(2, 4, ctx.get());
+  WritePattern(full, a.get());
+  LinearSolverPtr ls(MakeReducedKluSolver(ReductionPlan::Make(full, std::vector<int>{}), a.get(), ctx.get()));
+  const std::vector<double> b = {1.0, 2.0};
+  int rc = 0;
+  // Column-major values. [[2, 1], [1, 2]]: KLU pivots on the diagonal.
+  ASSERT_EQ(SUNLinSolInitialize(ls.get()), SUNLS_SUCCESS);
+  std::vector<double> x = SetupAndSolve(ls.get(), a.get(), {2.0, 1.0, 1.0, 2.0}, b, ctx.get(), &rc);
+  ASSERT_EQ(rc, SUNLS_SUCCESS);
+  EXPECT_NEAR(x[0], 0.0, 1e-15);
+  EXPECT_NEAR(x[1], 1.0, 1e-15);
+  EXPECT_EQ(KluAnalyses(ls.get()), 1);
+  // IDA re-initializes its solver at every restart: the analysis stays, the matrix is refactored.
+  ASSERT_EQ(SUNLinSolInitialize(ls.get()), SUNLS_SUCCESS);
+  x = SetupAndSolve(ls.get(), a.get(), {4.0, 1.0, 1.0, 3.0}, b, ctx.get(), &rc);
+  ASSERT_EQ(rc, SUNLS_SUCCESS);
+  EXPECT_NEAR(x[0], 1.0 / 11.0, 1e-15);
+  EXPECT_NEAR(x[1], 7.0 / 11.0, 1e-15);
+  EXPECT_EQ(KluAnalyses(ls.get()), 1);
+  // [[0, 1], [1, 0]]: the old diagonal pivots meet a zero, so the solver analyses afresh.
+  x = SetupAndSolve(ls.get(), a.get(), {0.0, 1.0, 1.0, 0.0}, b, ctx.get(), &rc);
+  ASSERT_EQ(rc, SUNLS_SUCCESS);
+  EXPECT_NEAR(x[0], 2.0, 1e-15);
+  EXPECT_NEAR(x[1], 1.0, 1e-15);
+  EXPECT_EQ(KluAnalyses(ls.get()), 2);
+  EXPECT_EQ(KluAnalyses(nullptr), -1);
 }
 
 }  // namespace
