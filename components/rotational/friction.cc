@@ -98,6 +98,14 @@ using sym::Expr;
 
 model::Range AtLeastOne() { return model::Range{1.0, HUGE_VAL, false, false}; }
 
+// The scale of the path variable sa in IDA's error test (atol*nominal), as for the hydraulic
+// machines' shaft torques. sa is a torque when stuck and tau0_max + a_rel when sliding, and it is
+// the unknown IDA judges for the whole locked drive line, whose torques are solved explicitly. With
+// nominal 1, at atol 1e-9 a stuck sa passing through zero was asked for 1e-9 N*m, below what a
+// stiff coupling (5e4 N*m/rad) between angles of 1e4 rad can resolve (about 1e-7 N*m of round-off),
+// and the ASV tripod at rtol 1e-8 stalled at 1e-12 s steps there.
+constexpr double kPathNominal = 100.0;
+
 // What rotational.Clutch and rotational.OneWayClutch declare alike, in MSL's order: the friction
 // table and parameters, the flanges and the normal-force input, the relative motion, the torque,
 // the path variable and the normal force. The descriptions that differ are arguments.
@@ -132,7 +140,7 @@ class ClutchElement : public FrictionElement {
     c.w_rel = DeclareVariable("w_rel", "rad/s", "relative speed", {.output = true});
     c.a_rel = DeclareVariable("a_rel", "rad/s^2", "relative acceleration");
     c.tau = DeclareVariable("tau", "N*m", tau_doc, {.output = true});
-    c.sa = DeclareVariable("sa", "1", sa_doc);
+    c.sa = DeclareVariable("sa", "1", sa_doc, {.nominal = kPathNominal});
     c.fn = DeclareVariable("fn", "N", "normal force");
     return c;
   }
@@ -204,7 +212,8 @@ class Brake final : public FrictionElement {
     const Expr w = DeclareVariable("w", "rad/s", "speed against the housing", {.output = true});
     const Expr acc = DeclareVariable("a", "rad/s^2", "acceleration against the housing");
     const Expr tau = DeclareVariable("tau", "N*m", "friction torque", {.output = true});
-    const Expr sa = DeclareVariable("sa", "1", "path variable: torque when stuck, acceleration when sliding");
+    const Expr sa = DeclareVariable("sa", "1", "path variable: torque when stuck, acceleration when sliding",
+                                    {.nominal = kPathNominal});
     const Expr fn = DeclareVariable("fn", "N", "normal force");
     AddEquation(phi == a.across);
     AddEquation(b.across == a.across);

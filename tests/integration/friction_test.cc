@@ -249,5 +249,65 @@ TEST(Friction, ClutchStartingToSlipLocksWhereSlidingEitherWayContradictsItself) 
   CheckStickSlip(1.0, 1.2, 6);
 }
 
+
+// A locked clutch in a drive line like the ASV powerplant's: a crank at 800 rad/s and 17000 rad, the
+// clutch, a light driven plate, a 2:1 gear and a stiff shaft (5e4 N*m/rad) to a load at 400 rad/s
+// and 8500 rad, with a constant drive torque and a sinusoidal load torque, so the stuck torque sa
+// passes through zero. The shaft torque is 5e4 times a difference of angles of 1e4 rad: its
+// round-off is about 1e-7 N*m. At rtol 1e-8, atol 1e-9 a path variable scaled as 1 was asked for
+// 1e-9 N*m where it is near zero, and IDA took 100,000 steps of about 1e-12 s in the first 2e-5 s
+// (the same model from angles 0 ran in 3,720 steps); sa's nominal is the torque scale 100 N*m.
+TEST(Friction, LockedClutchTorqueThroughZeroAtLargeAnglesPassesTheTightErrorTest) {
+  Pipeline p;
+  p.Add("drive", "rotational.ConstantTorque");
+  p.Add("crank", "rotational.Inertia");
+  p.Add("clutch", "rotational.Clutch", {{"mu_pos", model::Table{{0.0, 0.5}}}});
+  p.Add("engaged", "signal.Constant");
+  p.Add("plate", "rotational.Inertia");
+  p.Add("gear", "rotational.IdealGear");
+  p.Add("shaft", "rotational.SpringDamper");
+  p.Add("load", "rotational.Inertia");
+  p.Add("wave", "signal.Sine");
+  p.Add("push", "rotational.Torque");
+  p.Connect({"drive.flange", "crank.flange_a"});
+  p.Connect({"crank.flange_b", "clutch.flange_a"});
+  p.Connect({"engaged.y", "clutch.f_normalized"});
+  p.Connect({"clutch.flange_b", "plate.flange_a"});
+  p.Connect({"plate.flange_b", "gear.flange_a"});
+  p.Connect({"gear.flange_b", "shaft.flange_a"});
+  p.Connect({"shaft.flange_b", "load.flange_a"});
+  p.Connect({"wave.y", "push.tau"});
+  p.Connect({"push.flange", "load.flange_b"});
+  p.Set("drive.tau_constant", 10.0);
+  p.Set("crank.J", 0.02);
+  p.Set("clutch.fn_max", 4000.0);
+  p.Set("clutch.cgeo", 0.1);
+  p.Set("engaged.k", 1.0);
+  p.Set("plate.J", 0.0005);
+  p.Set("gear.ratio", 2.0);
+  p.Set("shaft.c", 5e4);
+  p.Set("shaft.d", 3.8);
+  p.Set("load.J", 0.37);
+  p.Set("wave.amplitude", 150.0);
+  p.Set("wave.f", 5.0);
+  p.Start("crank.phi", 17000.0);
+  p.Start("crank.w", 800.0);
+  p.Start("load.phi", 8500.0);
+  p.Start("load.w", 400.0);
+  p.Build({"clutch.sa", "clutch.mode"});
+  run::MemorySink sink;
+  const run::RunResult r = p.Run(Tight(0.5, 0.01, 1e-9), sink);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_LT(r.stats.steps, 20000);
+  const auto sa = sink.Column("clutch.sa"), mode = sink.Column("clutch.mode");
+  int crossings = 0;
+  for (size_t i = 1; i < sa.size(); ++i) crossings += (sa[i] > 0) != (sa[i - 1] > 0);
+  EXPECT_GE(crossings, 4);  // the stuck torque passes through zero, well inside the static 200 N*m
+  for (size_t i = 0; i < sa.size(); ++i) {
+    EXPECT_LT(std::fabs(sa[i]), 100.0);
+    EXPECT_EQ(mode[i], 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace netdae::testing
