@@ -249,7 +249,6 @@ TEST(Friction, ClutchStartingToSlipLocksWhereSlidingEitherWayContradictsItself) 
   CheckStickSlip(1.0, 1.2, 6);
 }
 
-
 // A locked clutch in a drive line like the ASV powerplant's: a crank at 800 rad/s and 17000 rad, the
 // clutch, a light driven plate, a 2:1 gear and a stiff shaft (5e4 N*m/rad) to a load at 400 rad/s
 // and 8500 rad, with a constant drive torque and a sinusoidal load torque, so the stuck torque sa
