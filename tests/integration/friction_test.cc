@@ -14,16 +14,6 @@
 namespace netdae::testing {
 namespace {
 
-// Run options with rtol 1e-8.
-run::RunOptions Tight(double stop, double interval, double atol) {
-  run::RunOptions o;
-  o.stop = stop;
-  o.interval = interval;
-  o.rtol = 1e-8;
-  o.atol = atol;
-  return o;
-}
-
 // J1 (spinning at 10 rad/s) drives J2 (at rest) through a clutch pressed with fn = 100 N, mu = 0.5,
 // cgeo = 1 m: the sliding torque is 50 N*m, so w1 = 10 - 50 t and w2 = 50 t meet at t = 0.1 s
 // (both at 5 rad/s). From t = 0.5 s a torque 100*(t - 0.5) N*m pushes J2; locked, the clutch carries
@@ -58,7 +48,7 @@ struct ClutchModel {
 TEST(Friction, ClutchLocksAtTheAnalyticTimeAndBreaksAwayAtTheStaticTorque) {
   ClutchModel m;
   run::MemorySink sink;
-  const run::RunResult r = m.p.Run(Tight(2.0, 0.01, 1e-10), sink);
+  const run::RunResult r = m.p.Run(Options(2.0, 0.01, 1e-8, 1e-10), sink);
   ASSERT_TRUE(r.ok) << r.message;
   const auto& t = sink.times();
   const auto w1 = sink.Column("J1.w"), w2 = sink.Column("J2.w"), mode = sink.Column("clutch.mode");
@@ -194,7 +184,7 @@ void CheckStickSlip(double w2_start, double stop, size_t expected_changes) {
   const std::vector<StickSlipEvent> expected = AnalyticStickSlip(stop, w2_start);
   ASSERT_EQ(expected.size(), expected_changes);
   run::MemorySink sink;
-  const run::RunResult r = m.p.Run(Tight(stop, 0.005, 1e-10), sink);
+  const run::RunResult r = m.p.Run(Options(stop, 0.005, 1e-8, 1e-10), sink);
   ASSERT_TRUE(r.ok) << r.message;
   ASSERT_EQ(r.event_changes.size(), r.event_times.size());
   // Every change of mode and of locked, with its time: one per analytic instant, nothing else.
@@ -295,7 +285,7 @@ TEST(Friction, LockedClutchTorqueThroughZeroAtLargeAnglesPassesTheTightErrorTest
   p.Start("load.w", 400.0);
   p.Build({"clutch.sa", "clutch.mode"});
   run::MemorySink sink;
-  const run::RunResult r = p.Run(Tight(0.5, 0.01, 1e-9), sink);
+  const run::RunResult r = p.Run(Options(0.5, 0.01, 1e-8, 1e-9), sink);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_LT(r.stats.steps, 20000);
   const auto sa = sink.Column("clutch.sa"), mode = sink.Column("clutch.mode");

@@ -150,7 +150,7 @@ TEST(ReducedKlu, SolvesLikeADenseLuOfTheFullMatrix) {
         std::uniform_real_distribution<double> u(0.5, 1.5);
         for (int c = 0; c < s.n; ++c) {
           for (int64_t k = s.pattern.colptr[c]; k < s.pattern.colptr[c + 1]; ++k) {
-            const bool pivot = s.pattern.rowind[k] == c && c < 15;
+            const bool pivot = s.pattern.rowind[k] == c && c < static_cast<int>(s.links.size());
             s.values[k] = pivot ? -80.0 : s.values[k] * u(rng);
           }
         }
