@@ -497,8 +497,12 @@ AdvanceResult Integrator::AdvanceTo(double tout, double* y, double* yp) {
     if (y != nullptr) std::copy(ycur, ycur + s.n, y);
     if (yp != nullptr) std::copy(ypcur, ypcur + s.n, yp);
   };
-  // IDA refuses a first tout equal to t0 ("tout too close to t0"); the answer is the initial state.
-  if (!s.stepped_since_init && tout == s.t_init) {
+  // IDA refuses a first tout within round-off of t0 ("tout too close to t0": |tout - t0| below
+  // 2 u (|t0| + |tout|), u the unit round-off); the answer is the initial state. Output times and
+  // event times are rounded on their own (150000 * 1e-5 is 1.5000000000000002, a tick or a
+  // crossing at 1.5), so an output can fall just past a restart.
+  const double roundoff = 2.0 * std::numeric_limits<double>::epsilon() * (std::fabs(s.t_init) + std::fabs(tout));
+  if (!s.stepped_since_init && std::fabs(tout - s.t_init) <= roundoff) {
     result.status = AdvanceStatus::kReachedTout;
     result.t = tout;
     result.flag_name = FlagName(IDA_SUCCESS);

@@ -299,6 +299,31 @@ TEST(SimIntegratorOscillator, StopTimeStopsOnceAndOutputAtT0) {
   EXPECT_NEAR(y[0], std::cos(4.0), 1e-6);
 }
 
+// Output times and event times are rounded on their own: the output 150000 * 1e-5 s is
+// 1.5000000000000002 and a crossing or tick at 1.5 s restarts IDA there. IDA refuses a first tout
+// within round-off of t0; the integrator answers with the restart state instead.
+TEST(SimIntegratorOscillator, AFirstOutputWithinRoundOffOfARestartIsTheRestartState) {
+  Oscillator system(1.0);
+  const std::vector<double> y0 = {1.0, 0.0}, yp0 = {0.0, -1.0};
+  IntegratorOptions options;
+  options.rtol = 1e-8;
+  options.atol = 1e-10;
+  const double t_event = 150 * 0.01, t_out = 150000 * 1e-5;
+  ASSERT_GT(t_out, t_event);  // the rounding this test is about
+  Integrator integrator(system, 0.0, y0, yp0, {}, options);
+  double y[2], yp[2];
+  ASSERT_EQ(integrator.AdvanceTo(t_event, y, yp).status, AdvanceStatus::kReachedTout);
+  integrator.Reinit(t_event, {y, 2}, {yp, 2});
+  const double y_restart = y[0];
+  AdvanceResult r = integrator.AdvanceTo(t_out, y, yp);
+  ASSERT_EQ(r.status, AdvanceStatus::kReachedTout) << r.flag_name << ": " << r.message;
+  EXPECT_EQ(r.t, t_out);
+  EXPECT_EQ(y[0], y_restart);
+  r = integrator.AdvanceTo(1.50001, y, yp);  // and it goes on from there
+  ASSERT_EQ(r.status, AdvanceStatus::kReachedTout) << r.flag_name << ": " << r.message;
+  EXPECT_NEAR(y[0], std::cos(1.50001), 1e-6);
+}
+
 // ---------------------------------------------------------------------------------------------
 // x' = -x + 3 z, 0 = z^3 + z - 2 x: at x = 1 the algebraic z is 1 and x' = 2.
 class SemiExplicit final : public DaeSystem {
