@@ -272,7 +272,7 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
         if (first.size > 0) tick_initial_step = first.first_try ? 1.25 * first.size : first.size;
       }
       last_restart_at_tick = only_held_values;
-      ida->Reinit(t, y, yp, only_held_values ? tick_initial_step : 0.0);
+      ida->Reinit(t, y, yp, only_held_values ? tick_initial_step : 0.0, /*same_equations=*/only_held_values);
       const double tnext = std::min(options.stop, t + 1e-6 * std::max(1.0, std::fabs(t)) + 1e-10);
       const sim::CalcIcResult ic = ida->CalcIC(tnext > t ? tnext : t + 1e-10, y.data(), yp.data());
       if (!ic.ok) event_error = "re-initialization after an event failed (" + ic.flag_name + ": " + ic.message + ")";

@@ -98,6 +98,33 @@ struct Integrator::Impl {
   int TakeFirstStep(double tout, double* tret);
   void EstimateAlgebraicRates(double t);
 
+  // The iteration matrix's parts dF/dy and dF/dy' on the pattern, kept for rebuilding it at
+  // another cj (IntegratorOptions::reuse_jacobian); when they were evaluated (total steps); the
+  // last JacobianFn call's t and cj, to tell the Newton iteration's second request at one point.
+  bool reuse_jacobian = false;
+  long jacobian_max_age = 0;
+  std::vector<double> jac_y, jac_yp;
+  bool saved_valid = false;
+  long saved_step = 0;
+  double last_call_t = 0.0, last_call_cj = 0.0;
+  bool last_call_set = false;
+  long last_conv_failures = 0;
+  long model_jacobians = 0, matrices_reused = 0;
+  long TotalSteps() const;
+  int EvaluateParts(double t, const double* y, const double* yp);
+  // A restart after a tick that changed only held inputs (Reinit with same_equations), made
+  // consistent by QuickConsistentRestart instead of IDACalcIC where that converges.
+  bool same_equations_restart = false;
+  double first_step_hint = 0.0;
+  double rtol = 0.0;
+  std::vector<double> atol_values;
+  long quick_restarts = 0;
+  bool EnsureRateSolver();
+  bool FactorRateMatrix();
+  void SolveAlgebraicRates(double t, const double* y, double* ypv);
+  bool QuickConsistentRestart();
+  int IterationMatrix(double t, double cj, const double* y, const double* yp, double* values);
+
   // EstimateAlgebraicRates' matrix and solver, made on first use.
   MatrixPtr rate_matrix;
   LinearSolverPtr rate_klu;
@@ -217,13 +244,75 @@ int Integrator::Impl::JacobianFn(sunrealtype t, sunrealtype cj, N_Vector yy, N_V
   auto* impl = static_cast<Impl*>(data);
   try {
     WritePattern(impl->system->Pattern(), jac);
-    return impl->system->Jacobian(t, cj, NV_DATA_S(yy), NV_DATA_S(yp), SM_DATA_S(jac));
+    return impl->IterationMatrix(t, cj, NV_DATA_S(yy), NV_DATA_S(yp), SM_DATA_S(jac));
   } catch (const std::exception& e) {
     impl->RecordException("the Jacobian", &e);
   } catch (...) {
     impl->RecordException("the Jacobian", nullptr);
   }
   return kFatal;
+}
+
+long Integrator::Impl::TotalSteps() const {
+  long steps = 0;
+  if (solver_used_since_init) IDAGetNumSteps(Mem(), &steps);
+  return base.steps + steps;
+}
+
+// dF/dy is the model's Jacobian at cj = 0, dF/dy' its difference at cj = 1 (J is linear in cj).
+int Integrator::Impl::EvaluateParts(double t, const double* y, const double* yp) {
+  const size_t nnz = static_cast<size_t>(system->Pattern().nnz());
+  jac_y.resize(nnz);
+  jac_yp.resize(nnz);
+  saved_valid = false;
+  model_jacobians += 2;
+  int rc = system->Jacobian(t, 0.0, y, yp, jac_y.data());
+  if (rc != kOk) return rc;
+  rc = system->Jacobian(t, 1.0, y, yp, jac_yp.data());
+  if (rc != kOk) return rc;
+  for (size_t k = 0; k < nnz; ++k) jac_yp[k] -= jac_y[k];
+  saved_valid = true;
+  saved_step = TotalSteps();
+  return kOk;
+}
+
+// IDA asks for a new iteration matrix when cj has moved by more than a quarter since the last
+// (as h grows after a restart: one per doubling) and after a Newton convergence failure (with a
+// smaller step, hence another cj); IDACalcIC asks again at the same point when its iteration
+// stalls. The first kind is rebuilt from the saved parts; the other two, or parts older than
+// jacobian_max_age steps, evaluate the model.
+int Integrator::Impl::IterationMatrix(double t, double cj, const double* y, const double* yp, double* values) {
+  if (!reuse_jacobian) {
+    ++model_jacobians;
+    return system->Jacobian(t, cj, y, yp, values);
+  }
+  long conv_failures = 0;
+  if (solver_used_since_init) IDAGetNumNonlinSolvConvFails(Mem(), &conv_failures);
+  const bool failed = conv_failures != last_conv_failures;
+  last_conv_failures = conv_failures;
+  const bool again = failed || (last_call_set && t == last_call_t && cj == last_call_cj);
+  last_call_set = true;
+  last_call_t = t;
+  last_call_cj = cj;
+  const size_t nnz = jac_y.size();
+  if (saved_valid && !again && TotalSteps() - saved_step < jacobian_max_age) {
+    ++matrices_reused;
+  } else if (saved_valid && !again) {
+    // Old parts: the matrix itself is evaluated (one sweep) and dF/dy follows from it with the
+    // saved dF/dy', which moves slowly (it is constant where F is linear in y' with constant
+    // coefficients, as in J der(w) = tau).
+    ++model_jacobians;
+    const int rc = system->Jacobian(t, cj, y, yp, values);
+    if (rc != kOk) return rc;
+    for (size_t k = 0; k < nnz; ++k) jac_y[k] = values[k] - cj * jac_yp[k];
+    saved_step = TotalSteps();
+    return kOk;
+  } else {
+    const int rc = EvaluateParts(t, y, yp);
+    if (rc != kOk) return rc;
+  }
+  for (size_t k = 0; k < jac_y.size(); ++k) values[k] = jac_y[k] + cj * jac_yp[k];
+  return kOk;
 }
 
 int Integrator::Impl::RootFn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g,
@@ -276,6 +365,11 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
   }
   s.has_id = !id.empty();
   s.check_finite = options.check_finite_residual;
+  s.rtol = options.rtol;
+  if (options.atol_per_variable.empty()) s.atol_values.assign(static_cast<size_t>(n), options.atol);
+  else s.atol_values = options.atol_per_variable;
+  s.reuse_jacobian = options.reuse_jacobian && options.jacobian_max_age > 0;
+  s.jacobian_max_age = options.jacobian_max_age;
   s.t_last = s.t_init = t0;
   s.init_y.assign(y0.begin(), y0.end());
   s.init_yp.assign(yp0.begin(), yp0.end());
@@ -381,6 +475,49 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
   if (std::isfinite(options.stop_time)) SetStopTime(options.stop_time);
 }
 
+bool Integrator::Impl::EnsureRateSolver() {
+  if (rate_matrix) return rate_klu != nullptr;
+  SUNContext c = yy->sunctx;
+  rate_matrix = MakeSparseMatrix(n, system->Pattern().nnz(), c);
+  rate_x = MakeSerialVector(n, c);
+  rate_b = MakeSerialVector(n, c);
+  rate_klu = MakeKluSolver(rate_x.get(), rate_matrix.get(), c);
+  if (SUNLinSolInitialize(rate_klu.get()) != SUNLS_SUCCESS) {
+    rate_klu.reset();
+    return false;
+  }
+  return true;
+}
+
+// [dF/dz | dF/dy'_d] from the saved parts, factored.
+bool Integrator::Impl::FactorRateMatrix() {
+  const SparsityPattern& pattern = system->Pattern();
+  WritePattern(pattern, rate_matrix.get());
+  double* m = SUNSparseMatrix_Data(rate_matrix.get());
+  for (int j = 0; j < n; ++j)
+    for (int64_t k = pattern.colptr[j]; k < pattern.colptr[j + 1]; ++k)
+      m[k] = id_values[j] == 0.0 ? jac_y[k] : jac_yp[k];
+  return SUNLinSolSetup(rate_klu.get(), rate_matrix.get()) == SUNLS_SUCCESS;
+}
+
+// With the factored rate matrix: the algebraic unknowns' y' (see EstimateAlgebraicRates).
+void Integrator::Impl::SolveAlgebraicRates(double t, const double* y, double* ypv) {
+  std::vector<double> r0(n), r1(n), y1(y, y + n);
+  const double eps = 1e-7 * std::max(1.0, std::fabs(t));
+  for (int j = 0; j < n; ++j)
+    if (id_values[j] != 0.0) y1[j] += eps * ypv[j];
+  if (system->Residual(t, y, ypv, r0.data()) != kOk || system->Residual(t + eps, y1.data(), ypv, r1.data()) != kOk)
+    return;
+  double* rhs = NV_DATA_S(rate_b.get());
+  for (int i = 0; i < n; ++i) rhs[i] = -(r1[i] - r0[i]) / eps;
+  if (SUNLinSolSolve(rate_klu.get(), rate_matrix.get(), rate_x.get(), rate_b.get(), 0.0) != SUNLS_SUCCESS) return;
+  const double* x = NV_DATA_S(rate_x.get());
+  for (int j = 0; j < n; ++j)
+    if (!std::isfinite(x[j])) return;
+  for (int j = 0; j < n; ++j)
+    if (id_values[j] == 0.0) ypv[j] = x[j];
+}
+
 // IDA's predictor extrapolates every unknown with its y', but IDACalcIC computes y' of the states
 // only; the algebraic unknowns keep theirs (zero at the start, the left limit's after an event).
 // One that moves at the (re)start then fails the first error tests until h is below its tolerance
@@ -393,39 +530,71 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
 void Integrator::Impl::EstimateAlgebraicRates(double t) {
   if (!has_id || n == 0) return;
   if (std::find(id_values.begin(), id_values.end(), 0.0) == id_values.end()) return;
-  const SparsityPattern& pattern = system->Pattern();
-  SUNContext ctx = yy->sunctx;
-  if (!rate_matrix) {
-    rate_matrix = MakeSparseMatrix(n, pattern.nnz(), ctx);
-    rate_x = MakeSerialVector(n, ctx);
-    rate_b = MakeSerialVector(n, ctx);
-    rate_klu = MakeKluSolver(rate_x.get(), rate_matrix.get(), ctx);
-    if (SUNLinSolInitialize(rate_klu.get()) != SUNLS_SUCCESS) return;
-  }
+  if (!EnsureRateSolver()) return;
   const double* y = NV_DATA_S(yy.get());
   double* ypv = NV_DATA_S(yp.get());
-  std::vector<double> a(pattern.nnz()), b(pattern.nnz());
-  if (system->Jacobian(t, 0.0, y, ypv, a.data()) != kOk || system->Jacobian(t, 1.0, y, ypv, b.data()) != kOk) return;
-  WritePattern(pattern, rate_matrix.get());
-  double* m = SUNSparseMatrix_Data(rate_matrix.get());
-  for (int j = 0; j < n; ++j)
-    for (int64_t k = pattern.colptr[j]; k < pattern.colptr[j + 1]; ++k)
-      m[k] = id_values[j] == 0.0 ? a[k] : b[k] - a[k];
-  std::vector<double> r0(n), r1(n), y1(y, y + n);
-  const double eps = 1e-7 * std::max(1.0, std::fabs(t));
-  for (int j = 0; j < n; ++j)
-    if (id_values[j] != 0.0) y1[j] += eps * ypv[j];
-  if (system->Residual(t, y, ypv, r0.data()) != kOk || system->Residual(t + eps, y1.data(), ypv, r1.data()) != kOk)
-    return;
-  double* rhs = NV_DATA_S(rate_b.get());
-  for (int i = 0; i < n; ++i) rhs[i] = -(r1[i] - r0[i]) / eps;
-  if (SUNLinSolSetup(rate_klu.get(), rate_matrix.get()) != SUNLS_SUCCESS) return;
-  if (SUNLinSolSolve(rate_klu.get(), rate_matrix.get(), rate_x.get(), rate_b.get(), 0.0) != SUNLS_SUCCESS) return;
-  const double* x = NV_DATA_S(rate_x.get());
-  for (int j = 0; j < n; ++j)
-    if (!std::isfinite(x[j])) return;
-  for (int j = 0; j < n; ++j)
-    if (id_values[j] == 0.0) ypv[j] = x[j];
+  // The same parts serve the iteration matrices that follow (IntegratorOptions::reuse_jacobian).
+  if (EvaluateParts(t, y, ypv) != kOk || !FactorRateMatrix()) return;
+  SolveAlgebraicRates(t, y, ypv);
+}
+
+// After a tick that changed only held inputs the states hold and the unknowns that may jump are
+// the algebraic z and the states' y'_d: F(y_d, z, y'_d) = 0 is solved for them by Newton's method
+// with the matrix [dF/dz | dF/dy'_d], the rate estimate's, factored at the left limit and again
+// at the iterate only when the correction shrinks less than tenfold (often F is linear in them,
+// and one iteration is exact). Converged when the last correction, z's in IDA's weights and y'_d's
+// over the first step to be tried, is below 1e-3 of the tolerance (IDA's own initial-condition
+// test is 0.0033 with its own step scale), within eight iterations. Then the algebraic rates
+// follow from the same factorization (where F is linear in the jumping unknowns) or one at the
+// solution. Anything else falls back to IDACalcIC.
+bool Integrator::Impl::QuickConsistentRestart() {
+  if (!EnsureRateSolver()) return false;
+  double* y = NV_DATA_S(yy.get());
+  double* ypv = NV_DATA_S(yp.get());
+  const double t = t_init;
+  if (EvaluateParts(t, y, ypv) != kOk || !FactorRateMatrix()) return false;
+  const double h_ref = first_step_hint > 0 ? first_step_hint : 1e-6;
+  std::vector<double> r(n);
+  double last_norm = HUGE_VAL;
+  bool fresh = true;
+  for (int it = 0; it < 8; ++it) {
+    if (system->Residual(t, y, ypv, r.data()) != kOk) return false;
+    double* rhs = NV_DATA_S(rate_b.get());
+    for (int i = 0; i < n; ++i) rhs[i] = -r[i];
+    if (SUNLinSolSolve(rate_klu.get(), rate_matrix.get(), rate_x.get(), rate_b.get(), 0.0) != SUNLS_SUCCESS)
+      return false;
+    const double* dx = NV_DATA_S(rate_x.get());
+    double norm = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (!std::isfinite(dx[j])) return false;
+      double e;
+      if (id_values[j] == 0.0) {
+        y[j] += dx[j];
+        e = dx[j] / (rtol * std::fabs(y[j]) + atol_values[j]);
+      } else {
+        ypv[j] += dx[j];
+        e = dx[j] * h_ref / (rtol * std::fabs(y[j]) + atol_values[j]);
+      }
+      norm += e * e;
+    }
+    norm = std::sqrt(norm / n);
+    if (norm < 1e-3) {
+      // More than one correction before this confirming one: F is nonlinear in the jumping
+      // unknowns, and the rates need the matrix at the solution.
+      if (estimate_rates) {
+        if (it >= 2 && (EvaluateParts(t, y, ypv) != kOk || !FactorRateMatrix())) return false;
+        SolveAlgebraicRates(t, y, ypv);
+      }
+      return true;
+    }
+    // Slow contraction (the matrix is far from the one at the iterate): a fresh matrix, i.e.
+    // Newton's method proper, for the next iteration; a growing correction on a fresh one fails.
+    if (!(norm < last_norm) && fresh) return false;
+    fresh = !(norm < 0.1 * last_norm);
+    if (fresh && (EvaluateParts(t, y, ypv) != kOk || !FactorRateMatrix())) return false;
+    last_norm = norm;
+  }
+  return false;
 }
 
 Integrator::~Integrator() = default;
@@ -446,6 +615,25 @@ CalcIcResult Integrator::CalcIC(double tout1, double* y, double* yp) {
     return result;
   }
   s.ClearDiagnostics();
+  const bool quick = s.same_equations_restart;
+  s.same_equations_restart = false;
+  if (quick) {
+    const std::vector<double> guess_y = s.init_y, guess_yp = s.init_yp;
+    if (s.QuickConsistentRestart()) {
+      ++s.quick_restarts;
+      const std::vector<double> ycons(NV_DATA_S(s.yy.get()), NV_DATA_S(s.yy.get()) + s.n);
+      const std::vector<double> ypcons(NV_DATA_S(s.yp.get()), NV_DATA_S(s.yp.get()) + s.n);
+      s.ReinitInternal(s.t_init, ycons.data(), ypcons.data());
+      --s.reinits;  // internal, not the caller's re-initialization
+      if (y != nullptr) std::copy(ycons.begin(), ycons.end(), y);
+      if (yp != nullptr) std::copy(ypcons.begin(), ypcons.end(), yp);
+      result.ok = true;
+      result.flag_name = FlagName(IDA_SUCCESS);
+      return result;
+    }
+    std::copy(guess_y.begin(), guess_y.end(), NV_DATA_S(s.yy.get()));
+    std::copy(guess_yp.begin(), guess_yp.end(), NV_DATA_S(s.yp.get()));
+  }
   s.solver_used_since_init = true;
   int flag = IDACalcIC(s.Mem(), IDA_YA_YDP_INIT, tout1);
   if (flag < 0 && flag != IDA_ILL_INPUT && flag != IDA_MEM_NULL && flag != IDA_NO_MALLOC) {
@@ -552,13 +740,17 @@ AdvanceResult Integrator::AdvanceTo(double tout, double* y, double* yp) {
   return result;
 }
 
-void Integrator::Reinit(double t, std::span<const double> y, std::span<const double> yp, double initial_step) {
+void Integrator::Reinit(double t, std::span<const double> y, std::span<const double> yp, double initial_step,
+                        bool same_equations) {
   Impl& s = *impl_;
   if (y.size() != static_cast<size_t>(s.n) || yp.size() != static_cast<size_t>(s.n)) {
     throw Error("Integrator::Reinit: state has " + std::to_string(y.size()) + " / " +
                 std::to_string(yp.size()) + " entries, the system has " + std::to_string(s.n));
   }
   s.ClearDiagnostics();
+  if (!same_equations) s.saved_valid = false;
+  s.first_step_hint = initial_step;
+  s.same_equations_restart = same_equations && s.has_id;
   s.carried_initial_step = initial_step > 0;
   s.Check(IDASetInitStep(s.Mem(), s.carried_initial_step ? initial_step : s.default_initial_step), "IDASetInitStep");
   s.ReinitInternal(t, y.data(), yp.data());
@@ -640,13 +832,16 @@ IntegratorStats Integrator::Stats() const {
   IntegratorStats st;
   st.steps = s.base.steps + c.steps;
   st.residual_evals = s.base.residual_evals + c.residual_evals;
-  st.jacobian_evals = s.base.jacobian_evals + c.jacobian_evals;
+  st.jacobian_evals = s.model_jacobians;
+  st.iteration_matrices = s.base.jacobian_evals + c.jacobian_evals;
+  st.iteration_matrices_reused = s.matrices_reused;
   st.linear_solver_setups = s.base.linear_solver_setups + c.linear_solver_setups;
   st.nonlinear_iterations = s.base.nonlinear_iterations + c.nonlinear_iterations;
   st.nonlinear_conv_failures = s.base.nonlinear_conv_failures + c.nonlinear_conv_failures;
   st.error_test_failures = s.base.error_test_failures + c.error_test_failures;
   st.root_evals = s.base.root_evals + c.root_evals;
   st.reinits = s.reinits;
+  st.quick_restarts = s.quick_restarts;
   st.linear_system_size = s.linear_system_size;
   void* m = s.Mem();
   IDAGetLastOrder(m, &st.last_order);

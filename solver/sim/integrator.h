@@ -60,6 +60,13 @@ struct IntegratorOptions {
   /// Eliminate the system's derivative-chain rows (DaeSystem::LinkRows, e.g. der(phi) = w) from
   /// the iteration matrix before KLU factors it (see reduced_klu.h); off factors the full matrix.
   bool reduce_linear_system = true;
+  /// Rebuild IDA's iteration matrix J = dF/dy + cj dF/dy' from saved parts when IDA asks for a
+  /// new one because cj changed, instead of evaluating the model's Jacobian again (CVODE's way
+  /// with its saved Jacobian). The parts are evaluated anew when they are older than
+  /// jacobian_max_age steps, when the Newton iteration asks again at the same point (its
+  /// convergence failed with the saved parts), and at each restart that changed the equations.
+  bool reuse_jacobian = true;
+  long jacobian_max_age = 20;
   /// IDACalcIC limits; 0 = IDA's defaults (10 Newton iterations, 4 Jacobians, 5 step reductions).
   int ic_max_iterations = 0;
   int ic_max_jacobians = 0;
@@ -71,13 +78,22 @@ struct IntegratorOptions {
 struct IntegratorStats {
   long steps = 0;
   long residual_evals = 0;
+  /// Evaluations of the model's Jacobian (DaeSystem::Jacobian, every colour), for IDA's iteration
+  /// matrix and for the algebraic-rate estimate at (re)starts.
   long jacobian_evals = 0;
+  /// Iteration matrices IDA asked for (IDAGetNumJacEvals), and how many of them were rebuilt
+  /// from the saved dF/dy and dF/dy' without evaluating the model (IntegratorOptions::reuse_jacobian).
+  long iteration_matrices = 0;
+  long iteration_matrices_reused = 0;
   long linear_solver_setups = 0;
   long nonlinear_iterations = 0;
   long nonlinear_conv_failures = 0;
   long error_test_failures = 0;
   long root_evals = 0;
   long reinits = 0;
+  /// Restarts after a sample tick (Reinit with same_equations) that CalcIC made consistent with
+  /// its own Newton solve on [dF/dz | dF/dy'_d] rather than IDACalcIC.
+  long quick_restarts = 0;
   int linear_system_size = 0;  // unknowns KLU factors: Size() less the eliminated chain rows
   int last_order = 0;         // order of the last successful step
   int current_order = 0;      // order to be tried next
@@ -158,7 +174,11 @@ class Integrator {
   /// the error test still decides, and if that first step fails altogether it is retried once from
   /// IDA's own estimate); 0 leaves it to IntegratorOptions::initial_step or IDA's estimate
   /// 0.5 / ||y'||, which after an event is often far smaller than the step IDA then accepts.
-  void Reinit(double t, std::span<const double> y, std::span<const double> yp, double initial_step = 0.0);
+  /// same_equations: only inputs held between events changed (a sample tick), not a mode or a
+  /// reinit, so the saved parts of the iteration matrix (IntegratorOptions::reuse_jacobian) may
+  /// serve on; otherwise they are dropped.
+  void Reinit(double t, std::span<const double> y, std::span<const double> yp, double initial_step = 0.0,
+              bool same_equations = false);
 
   /// The first step since the last construction or Reinit: its size once taken (0 before), and
   /// whether it passed at the size first tried (no error test or convergence failure). A caller

@@ -118,10 +118,13 @@ int RunRun(const RunArgs& args) {
               << "  residual evaluations: " << st.residual_evals << "\n"
               << "  Jacobian evaluations: " << st.jacobian_evals << " (" << s.compiled->NumColors()
               << " colours)\n"
+              << "  iteration matrices: " << st.iteration_matrices << " (" << st.iteration_matrices_reused
+              << " rebuilt from saved dF/dy and dF/dy')\n"
               << "  Newton iterations: " << st.nonlinear_iterations << "\n"
               << "  Newton convergence failures: " << st.nonlinear_conv_failures << "\n"
               << "  error test failures: " << st.error_test_failures << "\n"
-              << "  events: " << r.events << "\n"
+              << "  events: " << r.events << " (restarts made consistent without IDACalcIC: " << st.quick_restarts
+              << ")\n"
               << "  time: build " << build << " s (load " << s.load_seconds << ", sort " << s.sort_seconds
               << ", compile " << s.compile_seconds << "), initialize " << r.init_seconds << " s, integrate "
               << r.integrate_seconds << " s\n";

@@ -224,15 +224,20 @@ TEST(SignalEvents, ZeroOrderHoldIntoASecondOrderPlantRestartsCheaplyAtEachTick) 
     max_err_v = std::max(max_err_v, std::fabs(v[i] - ve) / w);
   }
   std::printf("zoh into second order: max |y - exact| = %.2e, max |yd - exact| / w = %.2e, steps %ld, "
-              "Jacobians %ld, %ld events\n",
-              max_err, max_err_v, r.stats.steps, r.stats.jacobian_evals, r.events);
+              "Jacobians %ld (iteration matrices %ld, %ld rebuilt), %ld events\n",
+              max_err, max_err_v, r.stats.steps, r.stats.jacobian_evals, r.stats.iteration_matrices,
+              r.stats.iteration_matrices_reused, r.events);
   EXPECT_LT(max_err, 1e-4);
   EXPECT_LT(max_err_v, 1e-4);
   EXPECT_EQ(r.events, static_cast<long>(stop / T + 0.5));  // every tick changes the held value
-  // Measured: 3,700 steps and 686 Jacobians (14 a tick); from IDA's estimate at every tick they
-  // were 4,011 and 1,204 (24 a tick: about one per doubling of h).
+  // Measured: 3,722 steps and 214 evaluations of the model's Jacobian (4 a tick); IDA asked for
+  // 596 iteration matrices (12 a tick) and 488 were rebuilt from the saved dF/dy and dF/dy'. With
+  // a fresh Jacobian for each it was 686; from IDA's first-step estimate at every tick,
+  // 4,011 steps and 1,204 (24 a tick: about one per doubling of h).
   EXPECT_LT(r.stats.steps, 3850);
-  EXPECT_LT(r.stats.jacobian_evals, 900);
+  EXPECT_LT(r.stats.jacobian_evals, 300);
+  EXPECT_GT(r.stats.iteration_matrices_reused, r.stats.iteration_matrices / 2);
+  EXPECT_EQ(r.stats.quick_restarts, r.events);
 }
 
 TEST(SignalEvents, SequencerWalksItsSegmentsInOrder) {

@@ -94,9 +94,11 @@ struct RobertsonRun {
   IntegratorStats stats;
 };
 
-RobertsonRun RunRobertson(bool fast_kernels) {
+// reuse_jacobian off: the published output comes from IDA evaluating the Jacobian at every setup.
+RobertsonRun RunRobertson(bool fast_kernels, bool reuse_jacobian = false) {
   Robertson system;
   IntegratorOptions options;
+  options.reuse_jacobian = reuse_jacobian;
   options.rtol = 1.0e-4;
   options.atol_per_variable = {1.0e-8, 1.0e-6, 1.0e-6};
   options.fast_kernels = fast_kernels;
@@ -189,6 +191,34 @@ TEST(SimIntegratorRobertson, MatchesPublishedOutputAndRoots) {
   EXPECT_GT(run.stats.steps, 100);
   EXPECT_GT(run.stats.jacobian_evals, 0);
   EXPECT_GT(run.stats.root_evals, 0);
+}
+
+// With the iteration matrix rebuilt from saved dF/dy and dF/dy' (the default), the trajectory
+// departs from the published one within the tolerance (y1 = 5.8e-8 at t = 4e10 against 5.1e-8,
+// atol 1e-8), so the check is SUNDIALS' own acceptance against the accurate solution.
+TEST(SimIntegratorRobertson, ReusedJacobianPartsMeetSundialsAcceptance) {
+  const RobertsonRun run = RunRobertson(/*fast_kernels=*/true, /*reuse_jacobian=*/true);
+  ASSERT_EQ(run.outputs.size(), 12u);
+  const double atol[3] = {1e-8, 1e-6, 1e-6};
+  for (size_t k = 0; k < run.outputs.size(); ++k) {
+    const RobertsonRow& ours = run.outputs[k];
+    const RobertsonRow& ex = kRobertsonExact[k];
+    const double ref[3] = {ex.y1, ex.y2, ex.y3}, got[3] = {ours.y1, ours.y2, ours.y3};
+    double sum = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double e = (got[i] - ref[i]) / (1e-4 * std::fabs(ref[i]) + 10.0 * atol[i]);
+      sum += e * e;
+    }
+    EXPECT_LT(std::sqrt(sum / 3.0), k + 1 == run.outputs.size() ? 1.0 : 2.0) << "t = " << ours.t;
+  }
+  ASSERT_EQ(run.roots.size(), 2u);
+  EXPECT_NEAR(run.roots[0].first, 0.26401907819, 1e-3 * 0.264);
+  EXPECT_NEAR(run.roots[1].first, 2.0795496883e7, 2e-3 * 2.08e7);
+  std::printf("reused parts: %ld iteration matrices, %ld of them rebuilt, %ld model Jacobians, %ld steps\n",
+              run.stats.iteration_matrices, run.stats.iteration_matrices_reused, run.stats.jacobian_evals,
+              run.stats.steps);
+  EXPECT_GT(run.stats.iteration_matrices_reused, 0);
+  EXPECT_LT(run.stats.jacobian_evals, run.stats.iteration_matrices);
 }
 
 TEST(SimIntegratorRobertson, HandCodedJacobianMatchesFiniteDifferences) {
@@ -325,7 +355,8 @@ TEST(SimIntegratorOscillator, AFirstOutputWithinRoundOffOfARestartIsTheRestartSt
 }
 
 // ---------------------------------------------------------------------------------------------
-// x' = -x + 3 z, 0 = z^3 + z - 2 x: at x = 1 the algebraic z is 1 and x' = 2.
+// x' = -x + 3 z, 0 = z^3 + z - 2 x - u: at x = 1 and u = 0 the algebraic z is 1 and x' = 2. The
+// input u stands for one held between sample ticks: when it jumps, x holds while z and x' jump.
 class SemiExplicit final : public DaeSystem {
  public:
   SemiExplicit() {
@@ -333,10 +364,11 @@ class SemiExplicit final : public DaeSystem {
     pattern_.colptr = {0, 2, 4};
     pattern_.rowind = {0, 1, 0, 1};
   }
+  double u = 0.0;
   int Size() const override { return 2; }
   int Residual(double, const double* y, const double* yp, double* r) override {
     r[0] = yp[0] + y[0] - 3.0 * y[1];
-    r[1] = y[1] * y[1] * y[1] + y[1] - 2.0 * y[0];
+    r[1] = y[1] * y[1] * y[1] + y[1] - 2.0 * y[0] - u;
     return kOk;
   }
   int Jacobian(double, double cj, const double* y, const double*, double* v) override {
@@ -370,6 +402,42 @@ TEST(SimIntegratorCalcIC, MakesAnInconsistentAlgebraicValueConsistent) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_NEAR(y[1] * y[1] * y[1] + y[1] - 2.0 * y[0], 0.0, 1e-7);
   EXPECT_GT(y[0], 1.0);
+}
+
+// A restart after a tick (Reinit with same_equations) is made consistent by Newton's method on
+// [dF/dz | dF/dx'] without IDACalcIC, to the same point IDACalcIC finds after a Reinit without
+// it, and the algebraic rate z' follows from differentiating the constraint.
+TEST(SimIntegratorCalcIC, ARestartAfterATickIsMadeConsistentWithoutIdaCalcIc) {
+  const std::vector<double> y0 = {1.0, 1.0}, yp0 = {2.0, 0.0}, id = {1.0, 0.0};
+  IntegratorOptions options;
+  options.rtol = 1e-8;
+  options.atol = 1e-10;
+  double x_tick = 0.0;
+  std::vector<double> quick(4), full(4);
+  for (bool same : {true, false}) {
+    SemiExplicit system;
+    Integrator integrator(system, 0.0, y0, yp0, id, options);
+    double y[2], yp[2];
+    ASSERT_EQ(integrator.AdvanceTo(0.5, y, yp).status, AdvanceStatus::kReachedTout);
+    x_tick = y[0];
+    system.u = 4.0;
+    integrator.Reinit(0.5, {y, 2}, {yp, 2}, 1e-4, same);
+    const CalcIcResult ic = integrator.CalcIC(0.6, y, yp);
+    ASSERT_TRUE(ic.ok) << ic.flag_name << ": " << ic.message;
+    EXPECT_EQ(integrator.Stats().quick_restarts, same ? 1 : 0);
+    EXPECT_EQ(y[0], x_tick);  // the state holds
+    (same ? quick : full) = {y[1], yp[0], yp[1], 0.0};
+    const AdvanceResult r = integrator.AdvanceTo(1.0, y, yp);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_NEAR(y[1] * y[1] * y[1] + y[1] - 2.0 * y[0] - 4.0, 0.0, 1e-6);
+  }
+  const double z = quick[0];
+  EXPECT_NEAR(z * z * z + z - 2.0 * x_tick - 4.0, 0.0, 1e-10);
+  EXPECT_NEAR(quick[0], full[0], 1e-8);
+  EXPECT_NEAR(quick[1], -x_tick + 3.0 * z, 1e-8);  // x'
+  EXPECT_NEAR(quick[1], full[1], 1e-7);
+  // z' from (3 z^2 + 1) z' = 2 x'.
+  EXPECT_NEAR(quick[2], 2.0 * quick[1] / (3.0 * z * z + 1.0), 1e-5);
 }
 
 TEST(SimIntegratorCalcIC, NeedsTheIdVector) {
