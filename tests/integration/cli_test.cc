@@ -254,6 +254,40 @@ TEST(Cli, SetOverridesAParameter) {
   EXPECT_NEAR(t.back(), 1.0, 1e-12);
 }
 
+// --rtol and --atol override the experiment's tolerances: a looser run takes fewer steps and
+// follows the analytic relative angle -sin(w t)/w, w = sqrt(150) rad/s, less closely; a bad value
+// is a usage error.
+TEST(Cli, ToleranceOptionsOverrideTheExperiment) {
+  auto steps_and_error = [](const std::string& tolerances, long* steps, double* err) {
+    const std::string out = TempPath("tol.csv");
+    CommandResult r = RunCommand("run " + Source("examples/two_inertias.json") + " -o " + out + " -q --stats " + tolerances);
+    ASSERT_EQ(r.status, 0) << r.out;
+    const size_t at = r.out.find("steps: ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    *steps = std::stol(r.out.substr(at + 7));
+    const Csv csv = ReadCsv(out);
+    const auto t = csv.Column("time"), q = csv.Column("spring.phi_rel");
+    const double w = std::sqrt(150.0);
+    *err = 0.0;
+    for (size_t i = 0; i < t.size(); ++i) *err = std::max(*err, std::fabs(q[i] + std::sin(w * t[i]) / w));
+  };
+  long loose_steps = 0, tight_steps = 0;
+  double loose_err = 0.0, tight_err = 0.0;
+  steps_and_error("--rtol 1e-3 --atol 1e-5", &loose_steps, &loose_err);
+  steps_and_error("--rtol 1e-9 --atol 1e-11", &tight_steps, &tight_err);
+  EXPECT_LT(2 * loose_steps, tight_steps);
+  EXPECT_LT(100 * tight_err, loose_err);
+  EXPECT_LT(tight_err, 1e-7);
+  std::printf("two inertias: rtol 1e-3: %ld steps, max error %.2e rad; rtol 1e-9: %ld steps, %.2e rad\n", loose_steps,
+              loose_err, tight_steps, tight_err);
+  CommandResult bad = RunCommand("run " + Source("examples/two_inertias.json") + " -o " + TempPath("tol.csv") + " --rtol 0");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("--rtol must be > 0 and < 1, got 0"), std::string::npos) << bad.out;
+  bad = RunCommand("run " + Source("examples/two_inertias.json") + " -o " + TempPath("tol.csv") + " --atol -1e-6");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("--atol must be > 0, got -0.000001"), std::string::npos) << bad.out;
+}
+
 TEST(Cli, HdfResultHasTheVariables) {
   const std::string out = TempPath("two.h5");
   CommandResult r = RunCommand("run " + Source("examples/two_inertias.json") + " -o " + out + " -q");

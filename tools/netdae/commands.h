@@ -26,6 +26,7 @@ struct RunArgs {
   std::string model;
   std::string output;
   double stop = -1.0;
+  double rtol = -1.0, atol = -1.0;  // < 0: the experiment's
   std::vector<std::string> sets;
   bool stats = false;
   bool quiet = false;

@@ -1,4 +1,5 @@
-// tools/netdae/run.cc: `netdae run MODEL.json [-o OUT.csv|OUT.h5] [--stop T] [--set P=V]... [--stats]`.
+// tools/netdae/run.cc: `netdae run MODEL.json [-o OUT.csv|OUT.h5] [--stop T] [--rtol R] [--atol A]
+// [--set P=V]... [--stats]`.
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +19,9 @@ CLI::App* AddRun(CLI::App& app, RunArgs& args) {
   c->add_option("model", args.model, "netlist (.json)")->required();
   c->add_option("-o,--output", args.output, "result file, .csv or .h5 (default: MODEL_res.csv here)");
   c->add_option("--stop", args.stop, "stop time [s], overriding the experiment's");
+  c->add_option("--rtol", args.rtol, "relative tolerance, overriding the experiment's");
+  c->add_option("--atol", args.atol,
+                "absolute tolerance, overriding the experiment's (each unknown's is this times its nominal)");
   c->add_option("--set", args.sets, "override a parameter: PATH=VALUE, e.g. fw.J=0.74 (repeatable)");
   c->add_flag("--stats", args.stats, "print solver statistics and where the time went");
   c->add_flag("-q,--quiet", args.quiet, "no progress line");
@@ -90,6 +94,14 @@ int RunRun(const RunArgs& args) {
     for (double t : ro.times)
       if (t <= ro.stop) kept.push_back(t);
     ro.times = kept;
+  }
+  if (args.rtol != -1.0) {
+    if (!(args.rtol > 0 && args.rtol < 1)) throw Error("--rtol must be > 0 and < 1, got " + std::to_string(args.rtol));
+    ro.rtol = args.rtol;
+  }
+  if (args.atol != -1.0) {
+    if (!(args.atol > 0)) throw Error("--atol must be > 0, got " + std::to_string(args.atol));
+    ro.atol = args.atol;
   }
   std::string out = args.output;
   if (out.empty()) out = std::filesystem::path(args.model).stem().string() + "_res.csv";
