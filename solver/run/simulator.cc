@@ -153,6 +153,7 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
   for (int i = 0; i < n; ++i) io.atol_per_variable[i] = options.atol * model->nominal()[i];
   io.max_step = options.max_step;
   io.reduce_linear_system = options.reduce_linear_system;
+  io.step_observer = options.step_observer;
   io.stop_time = options.stop;
 
   const std::vector<double> times = OutputTimes(options);

@@ -26,6 +26,8 @@ struct RunOptions {
   bool reduce_linear_system = true;
   /// Called now and then with the simulated time, for progress display; may be empty.
   std::function<void(double t)> progress;
+  /// Called after every integrator step (sim::IntegratorOptions::step_observer); may be empty.
+  std::function<void(const sim::StepInfo&)> step_observer;
 };
 
 /// Receives the results as they are computed.

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <string>
 #include <utility>
@@ -124,6 +125,11 @@ struct Integrator::Impl {
   void SolveAlgebraicRates(double t, const double* y, double* ypv);
   bool QuickConsistentRestart();
   int IterationMatrix(double t, double cj, const double* y, const double* yp, double* values);
+  // IntegratorOptions::step_observer, and the failure totals at the last step it saw.
+  std::function<void(const StepInfo&)> observer;
+  long observed_error_test_failures = 0, observed_conv_failures = 0;
+  void ObserveStep(bool first_after_restart);
+  int SolveObserved(double tout, double* tret);
 
   // EstimateAlgebraicRates' matrix and solver, made on first use.
   MatrixPtr rate_matrix;
@@ -315,6 +321,61 @@ int Integrator::Impl::IterationMatrix(double t, double cj, const double* y, cons
   return kOk;
 }
 
+void Integrator::Impl::ObserveStep(bool first_after_restart) {
+  StepInfo info;
+  info.first_after_restart = first_after_restart;
+  IDAGetCurrentTime(Mem(), &info.t);
+  IDAGetLastStep(Mem(), &info.h);
+  IDAGetLastOrder(Mem(), &info.order);
+  const Counts c = CurrentCounts();
+  const long etf = base.error_test_failures + c.error_test_failures;
+  const long ncf = base.nonlinear_conv_failures + c.nonlinear_conv_failures;
+  info.error_test_failures = etf - observed_error_test_failures;
+  info.convergence_failures = ncf - observed_conv_failures;
+  observed_error_test_failures = etf;
+  observed_conv_failures = ncf;
+  if (IDAGetEstLocalErrors(Mem(), scratch_e.get()) == IDA_SUCCESS &&
+      IDAGetErrWeights(Mem(), scratch_w.get()) == IDA_SUCCESS) {
+    const double* e = NV_DATA_S(scratch_e.get());
+    const double* w = NV_DATA_S(scratch_w.get());
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double v = std::fabs(e[i] * w[i]);
+      sum += v * v;
+      for (int k = 0; k < 3; ++k) {
+        if (v > info.limiter_error[k] || info.limiter[k] < 0) {
+          for (int j = 2; j > k; --j) {
+            info.limiter[j] = info.limiter[j - 1];
+            info.limiter_error[j] = info.limiter_error[j - 1];
+          }
+          info.limiter[k] = i;
+          info.limiter_error[k] = v;
+          break;
+        }
+      }
+    }
+    info.error_norm = std::sqrt(sum / n);
+  }
+  observer(info);
+}
+
+// IDA_NORMAL, one step at a time: past tout, IDA_NORMAL only interpolates back to it.
+int Integrator::Impl::SolveObserved(double tout, double* tret) {
+  const double dir = tout >= t_init ? 1.0 : -1.0;
+  for (;;) {
+    double tn = t_init;
+    IDAGetCurrentTime(Mem(), &tn);
+    if ((tn - tout) * dir >= 0) return IDASolve(Mem(), tout, tret, yy.get(), yp.get(), IDA_NORMAL);
+    long before = 0, after = 0;
+    IDAGetNumSteps(Mem(), &before);
+    const int flag = IDASolve(Mem(), tout, tret, yy.get(), yp.get(), IDA_ONE_STEP);
+    if (flag < 0) return flag;
+    IDAGetNumSteps(Mem(), &after);
+    if (after > before) ObserveStep(false);
+    if (flag != IDA_SUCCESS) return flag;  // a root or the stop time
+  }
+}
+
 int Integrator::Impl::RootFn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g,
                              void* data) noexcept {
   auto* impl = static_cast<Impl*>(data);
@@ -368,6 +429,7 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
   s.rtol = options.rtol;
   if (options.atol_per_variable.empty()) s.atol_values.assign(static_cast<size_t>(n), options.atol);
   else s.atol_values = options.atol_per_variable;
+  s.observer = options.step_observer;
   s.reuse_jacobian = options.reuse_jacobian && options.jacobian_max_age > 0;
   s.jacobian_max_age = options.jacobian_max_age;
   s.t_last = s.t_init = t0;
@@ -703,10 +765,13 @@ AdvanceResult Integrator::AdvanceTo(double tout, double* y, double* yp) {
   int flag = IDA_SUCCESS;
   if (!s.stepped_since_init) {
     flag = s.TakeFirstStep(tout, &tret);
+    if (flag >= 0 && s.observer) s.ObserveStep(true);
     // Past tout already (or at a stop time at or past it): IDA_NORMAL interpolates back to tout.
     if (flag == IDA_TSTOP_RETURN && (tret - tout) * (tout - s.t_init) >= 0) flag = IDA_SUCCESS;
   }
-  if (flag == IDA_SUCCESS) flag = IDASolve(s.Mem(), tout, &tret, s.yy.get(), s.yp.get(), IDA_NORMAL);
+  if (flag == IDA_SUCCESS) {
+    flag = s.observer ? s.SolveObserved(tout, &tret) : IDASolve(s.Mem(), tout, &tret, s.yy.get(), s.yp.get(), IDA_NORMAL);
+  }
   s.stepped_since_init = true;
   if (flag >= 0 && IDAGetEstLocalErrors(s.Mem(), s.scratch_e.get()) == IDA_SUCCESS &&
       IDAGetErrWeights(s.Mem(), s.scratch_w.get()) == IDA_SUCCESS) {

@@ -2,6 +2,8 @@
 // DaeSystem: consistent initial conditions, output by interpolation, roots, re-initialization.
 #pragma once
 
+#include <array>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <span>
@@ -14,6 +16,20 @@
 namespace netdae::sim {
 
 /// Integrator settings. Zero means "IDA's default" for every count and step size below.
+/// One step IDA took and passed (IntegratorOptions::step_observer).
+struct StepInfo {
+  double t = 0.0;           // the time it reached
+  double h = 0.0;           // its size
+  int order = 0;            // its BDF order
+  double error_norm = 0.0;  // the weighted RMS of its local error estimate (the test passes at <= 1)
+  bool first_after_restart = false;
+  long error_test_failures = 0;   // failed attempts before it (since the step before)
+  long convergence_failures = 0;  // Newton iterations that failed before it
+  /// The unknowns with the largest weighted local errors |e_i| w_i, largest first (-1: none).
+  std::array<int, 3> limiter{-1, -1, -1};
+  std::array<double, 3> limiter_error{0.0, 0.0, 0.0};
+};
+
 struct IntegratorOptions {
   double rtol = 1e-6;
   /// Absolute tolerance for every variable, unless atol_per_variable is given.
@@ -67,6 +83,9 @@ struct IntegratorOptions {
   /// convergence failed with the saved parts), and at each restart that changed the equations.
   bool reuse_jacobian = true;
   long jacobian_max_age = 20;
+  /// Called after every step IDA takes (it then steps one at a time, IDA_ONE_STEP, and
+  /// interpolates at tout as IDA_NORMAL would: the same steps and results). Empty: none.
+  std::function<void(const StepInfo&)> step_observer;
   /// IDACalcIC limits; 0 = IDA's defaults (10 Newton iterations, 4 Jacobians, 5 step reductions).
   int ic_max_iterations = 0;
   int ic_max_jacobians = 0;

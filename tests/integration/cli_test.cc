@@ -288,6 +288,47 @@ TEST(Cli, ToleranceOptionsOverrideTheExperiment) {
   EXPECT_NE(bad.out.find("--atol must be > 0, got -0.000001"), std::string::npos) << bad.out;
 }
 
+// --step-log writes one row per step (as many as --stats counts), naming the limiting unknowns.
+TEST(Cli, StepLogHasARowPerStep) {
+  const std::string log = TempPath("steps.csv");
+  CommandResult r = RunCommand("run " + Source("examples/two_inertias.json") + " -o " + TempPath("steps_res.csv") +
+                               " -q --stats --stop 1 --step-log " + log);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const size_t at = r.out.find("steps: ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const long steps = std::stol(r.out.substr(at + 7));
+  std::ifstream f(log);
+  std::string line;
+  std::getline(f, line);
+  EXPECT_EQ(line,
+            "t [s],h [s],order,error_norm,restart,error_test_failures,convergence_failures,limiter_1,error_1,"
+            "limiter_2,error_2,limiter_3,error_3");
+  long rows = 0;
+  double t_last = 0.0;
+  while (std::getline(f, line)) {
+    ++rows;
+    std::stringstream fields(line);
+    std::string t, h, order, norm, restart, etf, ncf, limiter;
+    std::getline(fields, t, ',');
+    std::getline(fields, h, ',');
+    std::getline(fields, order, ',');
+    std::getline(fields, norm, ',');
+    std::getline(fields, restart, ',');
+    std::getline(fields, etf, ',');
+    std::getline(fields, ncf, ',');
+    std::getline(fields, limiter, ',');
+    EXPECT_GT(std::stod(t), t_last);
+    t_last = std::stod(t);
+    EXPECT_LE(std::stod(norm), 1.0);
+    EXPECT_EQ(restart, rows == 1 ? "1" : "0");
+    EXPECT_TRUE(limiter == "J1.phi" || limiter == "J1.w" || limiter == "J2.phi" || limiter == "J2.w" ||
+                limiter == "spring.phi_rel")
+        << limiter;
+  }
+  EXPECT_EQ(rows, steps);
+  EXPECT_GE(t_last, 1.0);
+}
+
 TEST(Cli, HdfResultHasTheVariables) {
   const std::string out = TempPath("two.h5");
   CommandResult r = RunCommand("run " + Source("examples/two_inertias.json") + " -o " + out + " -q");

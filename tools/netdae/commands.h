@@ -31,6 +31,7 @@ struct RunArgs {
   bool stats = false;
   bool quiet = false;
   bool full_matrix = false;
+  std::string step_log;  // CSV of every integrator step; empty: none
 };
 CLI::App* AddRun(CLI::App& app, RunArgs& args);
 int RunRun(const RunArgs& args);

@@ -1,11 +1,12 @@
 // tools/netdae/run.cc: `netdae run MODEL.json [-o OUT.csv|OUT.h5] [--stop T] [--rtol R] [--atol A]
-// [--set P=V]... [--stats]`.
+// [--set P=V]... [--stats] [--step-log STEPS.csv]`.
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "solver/results/writers.h"
@@ -25,6 +26,9 @@ CLI::App* AddRun(CLI::App& app, RunArgs& args) {
   c->add_option("--set", args.sets, "override a parameter: PATH=VALUE, e.g. fw.J=0.74 (repeatable)");
   c->add_flag("--stats", args.stats, "print solver statistics and where the time went");
   c->add_flag("-q,--quiet", args.quiet, "no progress line");
+  c->add_option("--step-log", args.step_log,
+                 "write every integrator step to this CSV file: time, size, order, error estimate, failures "
+                 "before it, and the three unknowns limiting it");
   c->add_flag("--full-matrix", args.full_matrix,
               "factor IDA's whole iteration matrix, without eliminating the derivative-chain rows "
               "(der(phi) = w) first; for comparison");
@@ -113,6 +117,22 @@ int RunRun(const RunArgs& args) {
   std::unique_ptr<run::ResultSink> sink = results::OpenWriter(out, info);
 
   ro.reduce_linear_system = !args.full_matrix;
+  std::ofstream step_log;
+  if (!args.step_log.empty()) {
+    step_log.open(args.step_log);
+    if (!step_log) throw Error("cannot write the step log " + args.step_log);
+    step_log << "t [s],h [s],order,error_norm,restart,error_test_failures,convergence_failures,"
+                "limiter_1,error_1,limiter_2,error_2,limiter_3,error_3\n";
+    step_log.precision(10);
+    const std::vector<std::string>& names = s.compiled->unknown_names();
+    ro.step_observer = [&step_log, &names](const sim::StepInfo& i) {
+      step_log << i.t << ',' << i.h << ',' << i.order << ',' << i.error_norm << ',' << (i.first_after_restart ? 1 : 0)
+               << ',' << i.error_test_failures << ',' << i.convergence_failures;
+      for (int k = 0; k < 3; ++k)
+        step_log << ',' << (i.limiter[k] >= 0 ? names[i.limiter[k]] : "") << ',' << i.limiter_error[k];
+      step_log << '\n';
+    };
+  }
   Progress progress(ro.start, ro.stop, !args.quiet);
   ro.progress = [&](double t) { progress.Update(t); };
   const run::RunResult r = run::Simulate(s.compiled, s.loaded.parameter_values, ro, *sink);

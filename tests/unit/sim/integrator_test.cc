@@ -301,6 +301,53 @@ TEST(SimIntegratorOscillator, MatchesCosine) {
   EXPECT_FALSE(integrator.GetDky(t - 100.0, 0, dky));
 }
 
+// A step observer sees every step IDA takes, one call each, and changes nothing: the outputs,
+// with a stop time and a restart among them, are bitwise those of the run without it.
+TEST(SimIntegratorOscillator, StepObserverSeesEveryStepAndChangesNothing) {
+  const std::vector<double> y0 = {1.0, 0.0}, yp0 = {0.0, -1.0};
+  std::vector<std::vector<double>> rows[2];
+  std::vector<StepInfo> steps;
+  long total_steps[2] = {0, 0};
+  for (int observed = 0; observed < 2; ++observed) {
+    Oscillator system(3.0);
+    IntegratorOptions options;
+    options.rtol = 1e-8;
+    options.atol = 1e-10;
+    if (observed) options.step_observer = [&steps](const StepInfo& i) { steps.push_back(i); };
+    Integrator integrator(system, 0.0, y0, yp0, {}, options);
+    integrator.SetStopTime(0.75);
+    double y[2], yp[2];
+    for (double tout = 0.1; tout < 2.0; tout += 0.1) {
+      AdvanceResult r = integrator.AdvanceTo(tout, y, yp);
+      if (r.status == AdvanceStatus::kReachedStopTime) {
+        rows[observed].push_back({r.t, y[0], y[1]});
+        integrator.Reinit(r.t, {y, 2}, {yp, 2});
+        r = integrator.AdvanceTo(tout, y, yp);
+      }
+      ASSERT_EQ(r.status, AdvanceStatus::kReachedTout) << r.flag_name << ": " << r.message;
+      rows[observed].push_back({r.t, y[0], y[1]});
+    }
+    total_steps[observed] = integrator.Stats().steps;
+  }
+  EXPECT_EQ(rows[0], rows[1]);
+  EXPECT_EQ(total_steps[0], total_steps[1]);
+  ASSERT_EQ(static_cast<long>(steps.size()), total_steps[1]);
+  int restarts = 0;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    EXPECT_GT(steps[k].h, 0.0);
+    EXPECT_LE(steps[k].error_norm, 1.0);  // a step passed the error test
+    EXPECT_GE(steps[k].order, 1);
+    EXPECT_GE(steps[k].limiter[0], 0);
+    EXPECT_GE(steps[k].limiter_error[0], steps[k].limiter_error[1]);
+    if (k > 0 && !steps[k].first_after_restart) {
+      EXPECT_NEAR(steps[k].t - steps[k - 1].t, steps[k].h, 1e-14);
+    }
+    restarts += steps[k].first_after_restart;
+  }
+  EXPECT_EQ(restarts, 2);  // the start and the restart at the stop time
+  EXPECT_TRUE(steps.front().first_after_restart);
+}
+
 TEST(SimIntegratorOscillator, StopTimeStopsOnceAndOutputAtT0) {
   Oscillator system(1.0);
   const std::vector<double> y0 = {1.0, 0.0}, yp0 = {0.0, -1.0};
