@@ -614,7 +614,18 @@ bool Integrator::Impl::QuickConsistentRestart() {
   double* y = NV_DATA_S(yy.get());
   double* ypv = NV_DATA_S(yp.get());
   const double t = t_init;
-  if (EvaluateParts(t, y, ypv) != kOk || !FactorRateMatrix()) return false;
+  // dF/dy anew; dF/dy', kept across a tick (the same equations), is constant where F is linear in
+  // y' with constant coefficients, and slow contraction below evaluates both.
+  if (saved_valid) {
+    ++model_jacobians;
+    saved_valid = false;
+    if (system->Jacobian(t, 0.0, y, ypv, jac_y.data()) != kOk) return false;
+    saved_valid = true;
+    saved_step = TotalSteps();
+  } else if (EvaluateParts(t, y, ypv) != kOk) {
+    return false;
+  }
+  if (!FactorRateMatrix()) return false;
   const double h_ref = first_step_hint > 0 ? first_step_hint : 1e-6;
   std::vector<double> r(n);
   double last_norm = HUGE_VAL;

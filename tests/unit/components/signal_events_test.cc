@@ -230,12 +230,12 @@ TEST(SignalEvents, ZeroOrderHoldIntoASecondOrderPlantRestartsCheaplyAtEachTick) 
   EXPECT_LT(max_err, 1e-4);
   EXPECT_LT(max_err_v, 1e-4);
   EXPECT_EQ(r.events, static_cast<long>(stop / T + 0.5));  // every tick changes the held value
-  // Measured: 3,722 steps and 214 evaluations of the model's Jacobian (4 a tick); IDA asked for
+  // Measured: 3,722 steps and 165 evaluations of the model's Jacobian (3 a tick); IDA asked for
   // 596 iteration matrices (12 a tick) and 488 were rebuilt from the saved dF/dy and dF/dy'. With
   // a fresh Jacobian for each it was 686; from IDA's first-step estimate at every tick,
   // 4,011 steps and 1,204 (24 a tick: about one per doubling of h).
   EXPECT_LT(r.stats.steps, 3850);
-  EXPECT_LT(r.stats.jacobian_evals, 300);
+  EXPECT_LT(r.stats.jacobian_evals, 220);
   EXPECT_GT(r.stats.iteration_matrices_reused, r.stats.iteration_matrices / 2);
   EXPECT_EQ(r.stats.quick_restarts, r.events);
 }
