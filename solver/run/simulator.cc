@@ -332,9 +332,11 @@ RunResult Simulate(std::shared_ptr<const compile::CompiledModel> model, const st
       for (int inner = 0;; ++inner) {
         int changes = 0;
         for (int k = 0;; ++k) {
-          int c = inst.UpdateModes(t, y.data(), yp.data(), first && roots ? roots->data() : nullptr);
-          // Relations settle before any when-clause looks at them.
-          for (int r = 0; r < options.max_event_iterations; ++r) {
+          const int* directions = first && roots ? roots->data() : nullptr;
+          int c = inst.UpdateModes(t, y.data(), yp.data(), directions);
+          // Relations settle before any when-clause looks at them. (With no crossing directions
+          // and no mode changed, another pass would read the same values: skipped.)
+          for (int r = 0; r < options.max_event_iterations && (c > 0 || directions != nullptr); ++r) {
             const int more = inst.UpdateModes(t, y.data(), yp.data(), nullptr);
             if (more == 0) break;
             c += more;
