@@ -327,6 +327,14 @@ TEST(Cli, StepLogHasARowPerStep) {
   }
   EXPECT_EQ(rows, steps);
   EXPECT_GE(t_last, 1.0);
+  // A step log that cannot be written is a usage error, and no result file is left behind.
+  const std::string out = TempPath("steps_bad_res.csv");
+  std::filesystem::remove(out);
+  r = RunCommand("run " + Source("examples/two_inertias.json") + " -o " + out + " -q --step-log " +
+                 TempPath("no_such_dir/steps.csv"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("cannot write the step log " + TempPath("no_such_dir/steps.csv")), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(Cli, HdfResultHasTheVariables) {

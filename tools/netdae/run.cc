@@ -110,13 +110,8 @@ int RunRun(const RunArgs& args) {
   std::string out = args.output;
   if (out.empty()) out = std::filesystem::path(args.model).stem().string() + "_res.csv";
 
-  results::RunInfo info;
-  info.model_name = s.loaded.name;
-  for (size_t i = 0; i < s.loaded.flat.parameters.size(); ++i)
-    info.parameters.emplace_back(s.loaded.flat.parameters[i].name, s.loaded.parameter_values[i]);
-  std::unique_ptr<run::ResultSink> sink = results::OpenWriter(out, info);
-
   ro.reduce_linear_system = !args.full_matrix;
+  // The step log opens before the result file, so that a bad path leaves no result file behind.
   std::ofstream step_log;
   if (!args.step_log.empty()) {
     step_log.open(args.step_log);
@@ -133,6 +128,12 @@ int RunRun(const RunArgs& args) {
       step_log << '\n';
     };
   }
+  results::RunInfo info;
+  info.model_name = s.loaded.name;
+  for (size_t i = 0; i < s.loaded.flat.parameters.size(); ++i)
+    info.parameters.emplace_back(s.loaded.flat.parameters[i].name, s.loaded.parameter_values[i]);
+  std::unique_ptr<run::ResultSink> sink = results::OpenWriter(out, info);
+
   Progress progress(ro.start, ro.stop, !args.quiet);
   ro.progress = [&](double t) { progress.Update(t); };
   const run::RunResult r = run::Simulate(s.compiled, s.loaded.parameter_values, ro, *sink);
