@@ -56,13 +56,14 @@ struct Integrator::Impl {
   bool has_id = false;
   bool check_finite = true;
   bool estimate_rates = false;
+  bool has_algebraic = false;  // some id is 0
   double t_last = 0.0;  // time of the last returned state
   double t_init = 0.0;  // time of the last IDAInit / IDAReInit
   bool stepped_since_init = false;
   // The first step's size when none is carried into a restart (IntegratorOptions::initial_step,
-  // 0 for IDA's estimate); whether the last Reinit carried one; and what that first step was.
+  // 0 for IDA's estimate); the one the last Reinit carried (0: none); and what that first step was.
   double default_initial_step = 0.0;
-  bool carried_initial_step = false;
+  double carried_initial_step = 0.0;
   FirstStep first_step;
   std::vector<double> error_share;   // see IntegratorStats::error_share
   NVectorPtr scratch_e, scratch_w;
@@ -107,16 +108,15 @@ struct Integrator::Impl {
   std::vector<double> jac_y, jac_yp;
   bool saved_valid = false;
   long saved_step = 0;
-  double last_call_t = 0.0, last_call_cj = 0.0;
-  bool last_call_set = false;
+  double last_call_t = std::numeric_limits<double>::quiet_NaN(), last_call_cj = 0.0;  // NaN: none yet
   long last_conv_failures = 0;
   long model_jacobians = 0, matrices_reused = 0;
   long TotalSteps() const;
   int EvaluateParts(double t, const double* y, const double* yp);
+  int EvaluateAtCj(double t, double cj, const double* y, const double* yp, double* values);
   // A restart after a tick that changed only held inputs (Reinit with same_equations), made
   // consistent by QuickConsistentRestart instead of IDACalcIC where that converges.
   bool same_equations_restart = false;
-  double first_step_hint = 0.0;
   double rtol = 0.0;
   std::vector<double> atol_values;
   long quick_restarts = 0;
@@ -129,6 +129,8 @@ struct Integrator::Impl {
   std::function<void(const StepInfo&)> observer;
   long observed_error_test_failures = 0, observed_conv_failures = 0;
   void ObserveStep(bool first_after_restart);
+  // |e_i| w_i of the last step in scratch_e (IDA's local error estimates and weights), or null.
+  const double* WeightedErrors();
   int SolveObserved(double tout, double* tret);
 
   // EstimateAlgebraicRates' matrix and solver, made on first use.
@@ -282,6 +284,21 @@ int Integrator::Impl::EvaluateParts(double t, const double* y, const double* yp)
   return kOk;
 }
 
+// One sweep: the model's Jacobian at cj into values (which may be jac_y itself, at cj = 0), and
+// dF/dy from it with the saved dF/dy', which moves slowly (it is constant where F is linear in y'
+// with constant coefficients, as in J der(w) = tau).
+int Integrator::Impl::EvaluateAtCj(double t, double cj, const double* y, const double* yp, double* values) {
+  ++model_jacobians;
+  const int rc = system->Jacobian(t, cj, y, yp, values);
+  if (rc != kOk) {
+    if (values == jac_y.data()) saved_valid = false;  // the saved dF/dy is overwritten
+    return rc;
+  }
+  for (size_t k = 0; k < jac_y.size(); ++k) jac_y[k] = values[k] - cj * jac_yp[k];
+  saved_step = TotalSteps();
+  return kOk;
+}
+
 // IDA asks for a new iteration matrix when cj has moved by more than a quarter since the last
 // (as h grows after a restart: one per doubling) and after a Newton convergence failure (with a
 // smaller step, hence another cj); IDACalcIC asks again at the same point when its iteration
@@ -296,29 +313,28 @@ int Integrator::Impl::IterationMatrix(double t, double cj, const double* y, cons
   if (solver_used_since_init) IDAGetNumNonlinSolvConvFails(Mem(), &conv_failures);
   const bool failed = conv_failures != last_conv_failures;
   last_conv_failures = conv_failures;
-  const bool again = failed || (last_call_set && t == last_call_t && cj == last_call_cj);
-  last_call_set = true;
+  const bool again = failed || (t == last_call_t && cj == last_call_cj);
   last_call_t = t;
   last_call_cj = cj;
-  const size_t nnz = jac_y.size();
   if (saved_valid && !again && TotalSteps() - saved_step < jacobian_max_age) {
     ++matrices_reused;
   } else if (saved_valid && !again) {
-    // Old parts: the matrix itself is evaluated (one sweep) and dF/dy follows from it with the
-    // saved dF/dy', which moves slowly (it is constant where F is linear in y' with constant
-    // coefficients, as in J der(w) = tau).
-    ++model_jacobians;
-    const int rc = system->Jacobian(t, cj, y, yp, values);
-    if (rc != kOk) return rc;
-    for (size_t k = 0; k < nnz; ++k) jac_y[k] = values[k] - cj * jac_yp[k];
-    saved_step = TotalSteps();
-    return kOk;
+    return EvaluateAtCj(t, cj, y, yp, values);  // old parts: the matrix itself, evaluated
   } else {
     const int rc = EvaluateParts(t, y, yp);
     if (rc != kOk) return rc;
   }
   for (size_t k = 0; k < jac_y.size(); ++k) values[k] = jac_y[k] + cj * jac_yp[k];
   return kOk;
+}
+
+const double* Integrator::Impl::WeightedErrors() {
+  if (IDAGetEstLocalErrors(Mem(), scratch_e.get()) != IDA_SUCCESS || IDAGetErrWeights(Mem(), scratch_w.get()) != IDA_SUCCESS)
+    return nullptr;
+  double* e = NV_DATA_S(scratch_e.get());
+  const double* w = NV_DATA_S(scratch_w.get());
+  for (int i = 0; i < n; ++i) e[i] = std::fabs(e[i] * w[i]);
+  return e;
 }
 
 void Integrator::Impl::ObserveStep(bool first_after_restart) {
@@ -334,13 +350,10 @@ void Integrator::Impl::ObserveStep(bool first_after_restart) {
   info.convergence_failures = ncf - observed_conv_failures;
   observed_error_test_failures = etf;
   observed_conv_failures = ncf;
-  if (IDAGetEstLocalErrors(Mem(), scratch_e.get()) == IDA_SUCCESS &&
-      IDAGetErrWeights(Mem(), scratch_w.get()) == IDA_SUCCESS) {
-    const double* e = NV_DATA_S(scratch_e.get());
-    const double* w = NV_DATA_S(scratch_w.get());
+  if (const double* we = WeightedErrors()) {
     double sum = 0.0;
     for (int i = 0; i < n; ++i) {
-      const double v = std::fabs(e[i] * w[i]);
+      const double v = we[i];
       sum += v * v;
       for (int k = 0; k < 3; ++k) {
         if (v > info.limiter_error[k] || info.limiter[k] < 0) {
@@ -453,6 +466,7 @@ Integrator::Integrator(DaeSystem& system, double t0, std::span<const double> y0,
   std::copy(y0.begin(), y0.end(), NV_DATA_S(s.yy.get()));
   std::copy(yp0.begin(), yp0.end(), NV_DATA_S(s.yp.get()));
   s.id_values.assign(id.begin(), id.end());
+  s.has_algebraic = std::find(s.id_values.begin(), s.id_values.end(), 0.0) != s.id_values.end();
   s.estimate_rates = s.has_id && options.estimate_algebraic_rates;
   if (s.estimate_rates) {
     s.EstimateAlgebraicRates(t0);
@@ -590,9 +604,7 @@ void Integrator::Impl::SolveAlgebraicRates(double t, const double* y, double* yp
 // (1, y'_d, 0); the matrix comes from the iteration matrix at cj = 0 and cj = 1. Where that fails
 // (a singular matrix, a non-finite value) the rates stay as they were.
 void Integrator::Impl::EstimateAlgebraicRates(double t) {
-  if (!has_id || n == 0) return;
-  if (std::find(id_values.begin(), id_values.end(), 0.0) == id_values.end()) return;
-  if (!EnsureRateSolver()) return;
+  if (!has_algebraic || !EnsureRateSolver()) return;
   const double* y = NV_DATA_S(yy.get());
   double* ypv = NV_DATA_S(yp.get());
   // The same parts serve the iteration matrices that follow (IntegratorOptions::reuse_jacobian).
@@ -614,19 +626,11 @@ bool Integrator::Impl::QuickConsistentRestart() {
   double* y = NV_DATA_S(yy.get());
   double* ypv = NV_DATA_S(yp.get());
   const double t = t_init;
-  // dF/dy anew; dF/dy', kept across a tick (the same equations), is constant where F is linear in
-  // y' with constant coefficients, and slow contraction below evaluates both.
-  if (saved_valid) {
-    ++model_jacobians;
-    saved_valid = false;
-    if (system->Jacobian(t, 0.0, y, ypv, jac_y.data()) != kOk) return false;
-    saved_valid = true;
-    saved_step = TotalSteps();
-  } else if (EvaluateParts(t, y, ypv) != kOk) {
-    return false;
-  }
+  // dF/dy anew, dF/dy' kept across the tick (the same equations); slow contraction below
+  // evaluates both.
+  if (saved_valid ? EvaluateAtCj(t, 0.0, y, ypv, jac_y.data()) != kOk : EvaluateParts(t, y, ypv) != kOk) return false;
   if (!FactorRateMatrix()) return false;
-  const double h_ref = first_step_hint > 0 ? first_step_hint : 1e-6;
+  const double h_ref = carried_initial_step > 0 ? carried_initial_step : 1e-6;
   std::vector<double> r(n);
   double last_norm = HUGE_VAL;
   bool fresh = true;
@@ -654,7 +658,7 @@ bool Integrator::Impl::QuickConsistentRestart() {
     if (norm < 1e-3) {
       // More than one correction before this confirming one: F is nonlinear in the jumping
       // unknowns, and the rates need the matrix at the solution.
-      if (estimate_rates) {
+      if (estimate_rates && has_algebraic) {
         if (it >= 2 && (EvaluateParts(t, y, ypv) != kOk || !FactorRateMatrix())) return false;
         SolveAlgebraicRates(t, y, ypv);
       }
@@ -691,7 +695,6 @@ CalcIcResult Integrator::CalcIC(double tout1, double* y, double* yp) {
   const bool quick = s.same_equations_restart;
   s.same_equations_restart = false;
   if (quick) {
-    const std::vector<double> guess_y = s.init_y, guess_yp = s.init_yp;
     if (s.QuickConsistentRestart()) {
       ++s.quick_restarts;
       const std::vector<double> ycons(NV_DATA_S(s.yy.get()), NV_DATA_S(s.yy.get()) + s.n);
@@ -704,8 +707,9 @@ CalcIcResult Integrator::CalcIC(double tout1, double* y, double* yp) {
       result.flag_name = FlagName(IDA_SUCCESS);
       return result;
     }
-    std::copy(guess_y.begin(), guess_y.end(), NV_DATA_S(s.yy.get()));
-    std::copy(guess_yp.begin(), guess_yp.end(), NV_DATA_S(s.yp.get()));
+    // It moved the iterate in place; IDACalcIC starts again from the guess (init_y, init_yp).
+    std::copy(s.init_y.begin(), s.init_y.end(), NV_DATA_S(s.yy.get()));
+    std::copy(s.init_yp.begin(), s.init_yp.end(), NV_DATA_S(s.yp.get()));
   }
   s.solver_used_since_init = true;
   int flag = IDACalcIC(s.Mem(), IDA_YA_YDP_INIT, tout1);
@@ -784,11 +788,8 @@ AdvanceResult Integrator::AdvanceTo(double tout, double* y, double* yp) {
     flag = s.observer ? s.SolveObserved(tout, &tret) : IDASolve(s.Mem(), tout, &tret, s.yy.get(), s.yp.get(), IDA_NORMAL);
   }
   s.stepped_since_init = true;
-  if (flag >= 0 && IDAGetEstLocalErrors(s.Mem(), s.scratch_e.get()) == IDA_SUCCESS &&
-      IDAGetErrWeights(s.Mem(), s.scratch_w.get()) == IDA_SUCCESS) {
-    const double* e = NV_DATA_S(s.scratch_e.get());
-    const double* w = NV_DATA_S(s.scratch_w.get());
-    for (int i = 0; i < s.n; ++i) s.error_share[i] += std::fabs(e[i] * w[i]);
+  if (const double* we = flag >= 0 ? s.WeightedErrors() : nullptr) {
+    for (int i = 0; i < s.n; ++i) s.error_share[i] += we[i];
   }
   result.flag = flag;
   result.flag_name = FlagName(flag);
@@ -825,10 +826,9 @@ void Integrator::Reinit(double t, std::span<const double> y, std::span<const dou
   }
   s.ClearDiagnostics();
   if (!same_equations) s.saved_valid = false;
-  s.first_step_hint = initial_step;
   s.same_equations_restart = same_equations && s.has_id;
-  s.carried_initial_step = initial_step > 0;
-  s.Check(IDASetInitStep(s.Mem(), s.carried_initial_step ? initial_step : s.default_initial_step), "IDASetInitStep");
+  s.carried_initial_step = initial_step > 0 ? initial_step : 0.0;
+  s.Check(IDASetInitStep(s.Mem(), initial_step > 0 ? initial_step : s.default_initial_step), "IDASetInitStep");
   s.ReinitInternal(t, y.data(), yp.data());
 }
 
@@ -839,8 +839,8 @@ Integrator::FirstStep Integrator::FirstStepTaken() const { return impl_->first_s
 // error test or convergence failures) is dropped: the restart is made again with IDA's estimate.
 int Integrator::Impl::TakeFirstStep(double tout, double* tret) {
   int flag = IDASolve(Mem(), tout, tret, yy.get(), yp.get(), IDA_ONE_STEP);
-  if (flag < 0 && carried_initial_step && callback_error.empty()) {
-    carried_initial_step = false;
+  if (flag < 0 && carried_initial_step > 0 && callback_error.empty()) {
+    carried_initial_step = 0.0;
     Check(IDASetInitStep(Mem(), default_initial_step), "IDASetInitStep");
     const std::vector<double> y0 = init_y, yp0 = init_yp;
     ReinitInternal(t_init, y0.data(), yp0.data());
@@ -888,18 +888,8 @@ bool Integrator::GetDky(double t, int k, double* dky) const {
 }
 
 std::vector<double> Integrator::WeightedLocalErrors() const {
-  const Impl& s = *impl_;
-  NVectorPtr weights = MakeSerialVector(s.n, s.ctx.get());
-  NVectorPtr errors = MakeSerialVector(s.n, s.ctx.get());
-  std::vector<double> out(static_cast<size_t>(s.n), 0.0);
-  if (IDAGetErrWeights(s.Mem(), weights.get()) != IDA_SUCCESS ||
-      IDAGetEstLocalErrors(s.Mem(), errors.get()) != IDA_SUCCESS) {
-    return out;
-  }
-  const double* w = NV_DATA_S(weights.get());
-  const double* e = NV_DATA_S(errors.get());
-  for (int i = 0; i < s.n; ++i) out[i] = std::fabs(e[i]) * w[i];
-  return out;
+  const double* we = impl_->WeightedErrors();
+  return we != nullptr ? std::vector<double>(we, we + impl_->n) : std::vector<double>(static_cast<size_t>(impl_->n), 0.0);
 }
 
 IntegratorStats Integrator::Stats() const {

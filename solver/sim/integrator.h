@@ -15,7 +15,6 @@
 
 namespace netdae::sim {
 
-/// Integrator settings. Zero means "IDA's default" for every count and step size below.
 /// One step IDA took and passed (IntegratorOptions::step_observer).
 struct StepInfo {
   double t = 0.0;           // the time it reached
@@ -30,6 +29,7 @@ struct StepInfo {
   std::array<double, 3> limiter_error{0.0, 0.0, 0.0};
 };
 
+/// Integrator settings. Zero means "IDA's default" for every count and step size below.
 struct IntegratorOptions {
   double rtol = 1e-6;
   /// Absolute tolerance for every variable, unless atol_per_variable is given.
@@ -79,8 +79,8 @@ struct IntegratorOptions {
   /// Rebuild IDA's iteration matrix J = dF/dy + cj dF/dy' from saved parts when IDA asks for a
   /// new one because cj changed, instead of evaluating the model's Jacobian again (CVODE's way
   /// with its saved Jacobian). The parts are evaluated anew when they are older than
-  /// jacobian_max_age steps, when the Newton iteration asks again at the same point (its
-  /// convergence failed with the saved parts), and at each restart that changed the equations.
+  /// jacobian_max_age steps, after a Newton convergence failure, when IDACalcIC asks again at
+  /// the same point, and at each restart that changed the equations.
   bool reuse_jacobian = true;
   long jacobian_max_age = 20;
   /// Called after every step IDA takes (it then steps one at a time, IDA_ONE_STEP, and

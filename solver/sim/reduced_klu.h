@@ -25,7 +25,7 @@ namespace netdae::sim {
 /// from the full one. Depends only on the sparsity pattern; built once per problem.
 struct ReductionPlan {
   int n = 0;       // full size
-  int m = 0;       // reduced size (n - eliminated.size())
+  int m = 0;       // reduced size (n - links.size())
   struct Link {
     int row = 0;           // eliminated row and column k (its pivot is entry (k, k))
     int other = 0;         // the kept column j of row k

@@ -41,6 +41,12 @@ std::string TempPath(const std::string& name) {
 }
 
 // A CSV result: header names (without units) and rows.
+// The step count `run --stats` printed, or -1.
+long StepsOf(const std::string& stats) {
+  const size_t at = stats.find("steps: ");
+  return at == std::string::npos ? -1 : std::stol(stats.substr(at + 7));
+}
+
 struct Csv {
   std::vector<std::string> names;
   std::vector<std::vector<double>> rows;
@@ -262,9 +268,8 @@ TEST(Cli, ToleranceOptionsOverrideTheExperiment) {
     const std::string out = TempPath("tol.csv");
     CommandResult r = RunCommand("run " + Source("examples/two_inertias.json") + " -o " + out + " -q --stats " + tolerances);
     ASSERT_EQ(r.status, 0) << r.out;
-    const size_t at = r.out.find("steps: ");
-    ASSERT_NE(at, std::string::npos) << r.out;
-    *steps = std::stol(r.out.substr(at + 7));
+    *steps = StepsOf(r.out);
+    ASSERT_GE(*steps, 0) << r.out;
     const Csv csv = ReadCsv(out);
     const auto t = csv.Column("time"), q = csv.Column("spring.phi_rel");
     const double w = std::sqrt(150.0);
@@ -294,9 +299,8 @@ TEST(Cli, StepLogHasARowPerStep) {
   CommandResult r = RunCommand("run " + Source("examples/two_inertias.json") + " -o " + TempPath("steps_res.csv") +
                                " -q --stats --stop 1 --step-log " + log);
   ASSERT_EQ(r.status, 0) << r.out;
-  const size_t at = r.out.find("steps: ");
-  ASSERT_NE(at, std::string::npos) << r.out;
-  const long steps = std::stol(r.out.substr(at + 7));
+  const long steps = StepsOf(r.out);
+  ASSERT_GE(steps, 0) << r.out;
   std::ifstream f(log);
   std::string line;
   std::getline(f, line);
